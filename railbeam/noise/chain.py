@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from railbeam.core.decay import ThirdOctaveBands, third_octave_bands
+from railbeam.core.points import section_outline
 from railbeam.noise.cnossos import wheel_power_per_roughness as cnossos_wheel_power
 from railbeam.noise.contact import band_filter_db
 from railbeam.noise.excitation import (
@@ -45,14 +46,14 @@ CNOSSOS_WHEEL_DIAMETERS_MM = (680, 840, 920, 1200)
 
 @dataclass(frozen=True)
 class Radiators:
-    """Radiating geometry (assumptions of this simple model, in m and m^2).
+    """Radiating geometry (in m and m^2; the radii and the area are assumptions).
 
     rail_radius_vertical_m : equivalent cylinder radius for vertical motion (half the 150 mm foot)
     rail_radius_lateral_m : for lateral motion (half the 172 mm rail height)
     sleeper_area_m2 : radiating area per rail seat (half a 2.6 m x 0.3 m monobloc)
-    rail_model : "cylinder" (default, eq. N9 with the radii above) or "bem": the rail's power per
-        metre per (m/s)^2 from the 2D boundary elements of the 60E1 outline
-        (:func:`railbeam.noise.rail_radiation.rail_power_per_m_at`, eq. R3; the radii unused)
+    rail_model : "bem" (default): the rail's power per metre per (m/s)^2 from the 2D boundary
+        elements of the 60E1 outline (:func:`railbeam.noise.rail_radiation.rail_power_per_m_at`,
+        eq. R3; the radii unused), or "cylinder" (eq. N9 with the radii above)
     rail_ground : with ``rail_model="bem"``: "reflecting" (a rigid plane at the rail foot, the
         sleeper top) or "none" (free field)
     """
@@ -60,7 +61,7 @@ class Radiators:
     rail_radius_vertical_m: float = 0.075
     rail_radius_lateral_m: float = 0.086
     sleeper_area_m2: float = 0.39
-    rail_model: str = "cylinder"
+    rail_model: str = "bem"
     rail_ground: str = "reflecting"
 
     def __post_init__(self) -> None:
@@ -86,6 +87,8 @@ class TrackNoiseResponse:
     wheel_power_per_r2 : band mean of the wheel's sound power per unit roughness, eq. (W4)
         [W/m^2] (nb,) (``wheel="cnossos"``: the CNOSSOS-EU band value per contact, eq. C2 of
         :mod:`railbeam.noise.cnossos`); None (no wheel radiation) for a response built without it
+    rail_outline : the rail's outline whose boundary elements radiate (``rail_model="bem"``;
+        :func:`railbeam.core.points.section_outline` of the track's section; None: 60E1)
     """
 
     bands: ThirdOctaveBands
@@ -97,6 +100,7 @@ class TrackNoiseResponse:
     radiators: Radiators = field(default_factory=Radiators)
     sleeper_spacing_m: float = 0.6
     wheel_power_per_r2: np.ndarray | None = None
+    rail_outline: object = field(default=None, compare=False)
 
     @property
     def band_hz(self) -> np.ndarray:
@@ -137,7 +141,7 @@ def track_response(track: TrackModel, contact: Contact | None = None,
                    radiators: Radiators | None = None, bands: ThirdOctaveBands | None = None,
                    points_per_band: int = 6, method: str = "decay",
                    x_max_m: float = 80.0, dx_m: float = 0.02,
-                   wheel_points_per_band: int = 400) -> TrackNoiseResponse:
+                   wheel_points_per_band: int = 1600) -> TrackNoiseResponse:
     """The track's share of the chain: per band, sound power per unit roughness.
 
     The rail's receptances (smooth in frequency on a smeared track) are computed at
@@ -204,8 +208,15 @@ def track_response(track: TrackModel, contact: Contact | None = None,
           "sleeper": _band_mean(sleeper, n)}
     shares = {"rail": _band_mean(act.share_rail, n), "wheel": _band_mean(act.share_wheel, n),
               "contact": _band_mean(act.share_contact, n)}
+    outline = None
+    if rad.rail_model == "bem":
+        outline = section_outline(track.section)
+        if outline is None:
+            raise ValueError("Radiators(rail_model='bem') radiates the rail's outline, but the "
+                             "track's section has none: build it with RailSection.from_outline "
+                             "or a library rail, or use Radiators(rail_model='cylinder')")
     return TrackNoiseResponse(b, v2, _band_mean(np.abs(act.wheel) ** 2, n), decay, shares, c,
-                              rad, track.params.sleeper_spacing, wheel_band)
+                              rad, track.params.sleeper_spacing, wheel_band, outline)
 
 
 @dataclass(frozen=True)
@@ -257,7 +268,8 @@ def power_per_roughness(response: TrackNoiseResponse) -> dict[str, np.ndarray]:
     if rad.rail_model == "bem":
         from railbeam.noise.rail_radiation import rail_power_per_m_at
 
-        rail = {d: rail_power_per_m_at(fc, d, rad.rail_ground)  # type: ignore[arg-type]
+        outline = "60E1" if response.rail_outline is None else response.rail_outline
+        rail = {d: rail_power_per_m_at(fc, d, rad.rail_ground, outline)  # type: ignore[arg-type]
                 * response.v2_per_r2[f"rail_{d}"] for d in ("vertical", "lateral")}
     else:
         rail = {"vertical": rail_power(fc, response.v2_per_r2["rail_vertical"],

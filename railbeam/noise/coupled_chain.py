@@ -58,7 +58,7 @@ def coupled_track_response(track: TrackModel, contact: Contact | None = None,
                            wheel: WheelModes | None = None,
                            radiator: WheelRadiator | None = None, lateral: str = "mindlin",
                            bands: ThirdOctaveBands | None = None, points_per_band: int = 6,
-                           wheel_points_per_band: int = 400, speed_m_s: float | None = None
+                           wheel_points_per_band: int = 1600, speed_m_s: float | None = None
                            ) -> CoupledTrackResponse:
     """Band means of the coupled interaction and the wheel's power per unit roughness.
 

@@ -20,8 +20,11 @@ the slightly elliptical wheel-rail contact; Thompson 2009, section 5.3) under st
     E* = E / (2 (1 - nu^2)),  a = (3 P R_e / (4 E*))^(1/3),
     delta = a^2 / R_e,  k_H = dP/d delta = 3 P / (2 delta) = 2 E* a              (N6)
 
-Wheel (:mod:`railbeam.noise.wheel`): ``wheel="modal"`` (default) is the rigid unsprung mass plus
-the radial ring modes of a 920 mm wheel, eq. (W2), with its own radiation, eq. (W4);
+Wheel: ``wheel="fe"`` (default) is the axisymmetric finite-element 920 mm wheel of
+:mod:`railbeam.noise.wheel_fe_modes` (its modes to 6 kHz from the wheel's drawn geometry, every
+family, plus the rigid unsprung mass), radiating per mode by :mod:`railbeam.noise.wheel_radiation`;
+``wheel="modal"`` (:mod:`railbeam.noise.wheel`) is the rigid unsprung mass plus the radial ring
+modes of an assumed ring-on-web wheel, eq. (W2), with its own radiation, eq. (W4);
 ``wheel="mass"`` keeps the MASS-ONLY wheel alpha_w = -1 / (M w^2) of the first version (M the
 unsprung mass per wheel, half a wheelset), which radiates only through its rigid translation.
 ``wheel="cnossos"`` interacts as the mass-only wheel (the same alpha_w in eqs. N3-N5: the
@@ -64,12 +67,13 @@ class Contact:
     wheel_mass_kg : unsprung mass per wheel, half a wheelset (default 600 kg)
     contact_offset_m : lateral offset of the contact from the head centre z_c (default 10 mm,
         as position 3 of Fig. 1, on the positive-z side of position 2)
-    wheel : "modal" (rigid mass + ring modes, eq. W2; default), "mass" (mass only) or
+    wheel : "fe" (default: the axisymmetric FE 920 mm wheel, every mode family, plus the rigid
+        mass), "modal" (rigid mass + assumed ring modes, eq. W2), "mass" (mass only) or
         "cnossos" (interacts as "mass", radiates the CNOSSOS-EU 920 mm wheel)
-    modal_wheel : the modal wheel's data (default :class:`~railbeam.noise.wheel.ModalWheel`
-        with ``mass_kg = wheel_mass_kg``), or the axisymmetric FE wheel
-        :class:`~railbeam.noise.wheel_fe_modes.FEWheel` (its radial contact receptance and its
-        placeholder radiation; with ``wheel="modal"``)
+    modal_wheel : the wheel's data, overriding the default of ``wheel`` ("fe":
+        :class:`~railbeam.noise.wheel_fe_modes.FEWheel`, "modal":
+        :class:`~railbeam.noise.wheel.ModalWheel`, each with ``mass_kg = wheel_mass_kg``); either
+        class with ``wheel="fe"`` or ``"modal"``
     shape : "circle" (default: eq. N6 on R_e) or "ellipse" (the Hertzian ellipse of
         :func:`railbeam.noise.contact.hertz_ellipse`: stiffness from the ellipse, and
         ``patch_radius_m`` its equivalent radius sqrt(a b))
@@ -85,7 +89,7 @@ class Contact:
     rail_head_radius_m: float = 0.30
     wheel_mass_kg: float = 600.0
     contact_offset_m: float = 0.010
-    wheel: str = "modal"
+    wheel: str = "fe"
     modal_wheel: ModalWheel | FEWheel | None = None
     shape: str = "circle"
     filter_model: str = "circle"
@@ -120,6 +124,10 @@ class Contact:
         """The wheel's data (its mass is the unsprung mass of the rigid-body line)."""
         if self.modal_wheel is not None:
             return self.modal_wheel
+        if self.wheel == "fe":
+            from railbeam.noise.wheel_fe_modes import FEWheel
+
+            return FEWheel(mass_kg=self.wheel_mass_kg)
         return ModalWheel(mass_kg=self.wheel_mass_kg)
 
     @property
@@ -154,8 +162,8 @@ class Contact:
         return np.full(np.shape(freq_hz), 1.0 / self.stiffness_n_per_m, dtype=complex)
 
     def wheel_receptance(self, freq_hz: np.ndarray) -> np.ndarray:
-        """alpha_w [m/N]: eq. (W2) (``wheel="modal"``) or -1 / (M w^2) ("mass", "cnossos")."""
-        if self.wheel == "modal":
+        """alpha_w [m/N]: the wheel's ("fe"; "modal": eq. W2) or -1 / (M w^2) (others)."""
+        if self.wheel in ("fe", "modal"):
             return self.wheel_model.receptance(np.asarray(freq_hz, dtype=float))
         w = 2 * np.pi * np.asarray(freq_hz, dtype=float)
         return (-1.0 / (self.wheel_mass_kg * w**2)).astype(complex)
@@ -171,7 +179,7 @@ class Contact:
             raise ValueError("the CNOSSOS-EU wheel gives a sound power per unit roughness, not "
                              "per contact force: use railbeam.noise.cnossos."
                              "wheel_power_per_roughness")
-        return self.wheel_model.sound_power(freq_hz, force, modal=self.wheel == "modal")
+        return self.wheel_model.sound_power(freq_hz, force, modal=self.wheel in ("fe", "modal"))
 
     def contact_point(self, track: TrackModel) -> SectionPoint:
         """The contact on the crown of the rail (head top at lateral offset z_c)."""

@@ -42,6 +42,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Literal
 
@@ -327,18 +328,21 @@ if __name__ == "__main__":
 
 
 def rail_power_per_m_at(freq_hz: npt.ArrayLike, direction: Direction,
-                        ground: Ground = "reflecting", rail: str = "60E1") -> np.ndarray:
+                        ground: Ground = "reflecting", rail: Any = "60E1") -> np.ndarray:
     """W' / <U^2> (R3) at any frequencies: 60E1 from the cache, any other rail solved afresh.
 
     The cache (``data/rail_radiation_60e1.csv``, the plane at the foot) is interpolated
     linearly in log W' against log f (5 points per one-third octave band); frequencies outside
-    it, or another rail, are solved by :func:`rail_radiation` (default mesh).
+    it, or another rail, are solved by :func:`rail_radiation` (default mesh; the solutions of
+    one process are kept, so a chain over many tracks of one rail solves it once).
 
     Args:
         freq_hz: frequencies [Hz] > 0.
         direction: "vertical" or "lateral".
         ground: "none" or "reflecting" (the plane at the foot's underside).
-        rail: a library rail name.
+        rail: a library rail name, or anything :func:`outline_vertices_m` takes (a section with
+            an outline, a profile, vertices); an outline equal to 60E1's (within 1 um) uses the
+            cache.
 
     Returns:
         The radiated power per metre per (m/s)^2 [W/m per (m/s)^2], the shape of ``freq_hz``.
@@ -349,15 +353,37 @@ def rail_power_per_m_at(freq_hz: npt.ArrayLike, direction: Direction,
         raise ValueError("freq_hz must be finite and > 0 Hz")
     if ground not in ("none", "reflecting"):
         raise ValueError(f"ground must be 'none' or 'reflecting', got {ground!r}")
-    from railbeam.geometry.rails import canonical_rail_name
-
-    if canonical_rail_name(rail) == "60E1":
+    v = _vertices_60e1() if isinstance(rail, str) and _is_60e1_name(rail) \
+        else outline_vertices_m(rail)
+    ref = _vertices_60e1()
+    if v.shape == ref.shape and np.allclose(v, ref, rtol=0.0, atol=1e-6):
         c = load_cache()
         fc = c["freq_hz"]
         if f.min() >= fc[0] and f.max() <= fc[-1]:
             col = c[f"power_{direction}_{'free' if ground == 'none' else 'reflecting'}_w_per_m"]
             return np.asarray(np.exp(np.interp(np.log(f), np.log(fc), np.log(col))))
-    return rail_radiation(rail, f.ravel(), ground).power_w_per_m(direction).reshape(f.shape)
+    fu = tuple(float(x) for x in f.ravel())
+    w = _solved(v.tobytes(), v.shape, fu, ground)
+    return np.asarray(w[0 if direction == "vertical" else 1]).reshape(f.shape)
+
+
+def _is_60e1_name(rail: str) -> bool:
+    from railbeam.geometry.rails import canonical_rail_name
+
+    return bool(canonical_rail_name(rail) == "60E1")
+
+
+@lru_cache(maxsize=1)
+def _vertices_60e1() -> np.ndarray:
+    return outline_vertices_m("60E1")
+
+
+@lru_cache(maxsize=16)
+def _solved(vertices: bytes, shape: tuple[int, ...], freq_hz: tuple[float, ...], ground: str
+            ) -> tuple[np.ndarray, np.ndarray]:
+    v = np.frombuffer(vertices, dtype=float).reshape(shape)
+    r = rail_radiation(v, np.array(freq_hz), ground)  # type: ignore[arg-type]
+    return r.power_w_per_m("vertical"), r.power_w_per_m("lateral")
 
 
 def circle_check_max_rel(radius_m: float = 0.1, n_ka: int = 14) -> float:

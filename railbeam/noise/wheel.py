@@ -67,9 +67,11 @@ from railbeam._validate import positive
 
 STEEL_E = 2.1e11  #: Young's modulus of wheel steel [Pa]
 STEEL_RHO = 7850.0  #: density of wheel steel [kg/m^3]
-#: the wheels of :class:`railbeam.noise.Contact`: "cnossos" interacts as "mass" and radiates the
-#: published CNOSSOS-EU wheel transfer function (:mod:`railbeam.noise.cnossos`)
-WHEEL_OPTIONS = ("mass", "modal", "cnossos")
+#: the wheels of :class:`railbeam.noise.Contact`: "fe" the axisymmetric FE wheel (default,
+#: :mod:`railbeam.noise.wheel_fe_modes`), "modal" the ring wheel of this module, "mass" its rigid
+#: mass only; "cnossos" interacts as "mass" and radiates the published CNOSSOS-EU wheel transfer
+#: function (:mod:`railbeam.noise.cnossos`)
+WHEEL_OPTIONS = ("fe", "modal", "mass", "cnossos")
 
 
 def ring_efficiency(order: int, k_a: np.ndarray) -> np.ndarray:

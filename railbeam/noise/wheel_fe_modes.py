@@ -21,10 +21,8 @@ the book, not verified offline; pass ``damping=`` to change them).
 ``receptance_matrix`` (2 x 2: radial, axial; positive radial outward from the axle, positive
 axial toward the field side, away from the flange). The rigid-body line -1 / (M w^2) of the
 unsprung mass M (default 600 kg, as ModalWheel; the bore is clamped in the FE model, so its
-modes are the wheel's on a rigid axle seat) is added on the diagonal. Its ``sound_power`` is a
-PLACEHOLDER until the wheel radiation model lands: the ring model's eq. (W4) of
-:mod:`railbeam.noise.wheel` applied to the radial contact velocity of each order (the axial
-modes' web radiation is not in it).
+modes are the wheel's on a rigid axle seat) is added on the diagonal. Its ``sound_power`` is
+eq. (R1) of :mod:`railbeam.noise.wheel_radiation` over every mode (:meth:`FEWheel.wheel_modes`).
 """
 
 from __future__ import annotations
@@ -42,7 +40,6 @@ import numpy as np
 
 from railbeam._data import data_file
 from railbeam._validate import positive
-from railbeam.noise.wheel import ring_efficiency
 from railbeam.noise.wheel_modes import WheelModes
 
 if TYPE_CHECKING:
@@ -302,24 +299,29 @@ class FEWheel:
 
     def sound_power(self, freq_hz: np.ndarray, force: np.ndarray, modal: bool = True
                     ) -> np.ndarray:
-        """PLACEHOLDER radiation: eq. (W4) of the ring model on each order's radial velocity."""
-        from railbeam.noise.radiation import C_AIR, RHO_AIR
+        """Eq. (R1) of :mod:`railbeam.noise.wheel_radiation` for a radial contact force [W].
+
+        Every mode (all families: the radial force at the contact, which lies off the web,
+        drives the axial modes too) and the rigid-body line radiate, each with its efficiency
+        (:meth:`wheel_modes` and :func:`railbeam.noise.wheel_radiation.wheel_sound_power`).
+
+        Args:
+            freq_hz: frequencies [Hz], 1-D.
+            force: the radial (vertical) contact force amplitudes [N] (nf,).
+            modal: False: the rigid-body motion's power alone.
+        """
+        from railbeam.noise.wheel_radiation import wheel_sound_power
 
         f = np.asarray(freq_hz, dtype=float)
-        iw = 1j * 2 * np.pi * f
-        t = self.table
-        mr = self.modal_receptances(f)
-        if not modal:
-            mr = np.zeros_like(mr)
-        u = iw[:, None] * np.asarray(force, complex)[:, None] * mr
-        if u.shape[1] < 2:
-            u = np.hstack([u, np.zeros((u.shape[0], 2 - u.shape[1]), complex)])
-        u[:, 1] += iw * np.asarray(force, complex) * (-1.0 / (self.mass_kg * (2 * np.pi * f) ** 2))
-        ka = 2 * np.pi * f * t.tread_radius_m / C_AIR
-        sig = np.stack([ring_efficiency(n, ka) for n in range(u.shape[1])], axis=1)
-        weight = np.where(np.arange(u.shape[1]) == 0, 1.0, 0.5)
-        area = 2 * np.pi * t.tread_radius_m * t.rim_width_m
-        return np.asarray(RHO_AIR * C_AIR * area * np.sum(sig * weight * np.abs(u) ** 2, axis=1))
+        g = np.asarray(force, dtype=complex)
+        if g.shape != f.shape:
+            raise ValueError(f"force must have the shape of freq_hz {f.shape}, got {g.shape}")
+        p = wheel_sound_power(self._wheel_modes, f, np.stack([g, np.zeros_like(g)], axis=1))
+        return np.asarray(p.total if modal else p.by_family["rigid"])
+
+    @cached_property
+    def _wheel_modes(self) -> WheelModes:
+        return self.wheel_modes()
 
     def wheel_modes(self, radiator: WheelRadiator | None = None) -> WheelModes:
         """The table as :class:`railbeam.noise.wheel_modes.WheelModes` (the per-mode interface).

@@ -181,8 +181,10 @@ def test_a_lumped_damper_on_discrete_supports_against_the_smeared_one_on_the_sam
         tmp_path):
     """The damper file on discrete supports: the damper smeared, and one element per bay at
     mid-span and at the sleeper. All run; at mid-span the element buys the smeared damper's
-    dB(A) reduction within 0.5 dB(A), at the sleeper (a node of the pinned-pinned mode near
-    the 1 kHz tuning, chapter 11) at least 1 dB(A) less."""
+    dB(A) reduction within 0.5 dB(A); at the sleeper (a node of the pinned-pinned mode near
+    the 1 kHz tuning, chapter 11) the rail's vertical saving is at least 2 dB smaller in the
+    1 and 1.25 kHz bands, and the total's smaller too (by less than the rail's: the FE wheel's
+    1-5 kHz radiation, which the damper hardly changes, dilutes it)."""
     text = Path(DAMPER_TRACK).read_text().replace('support = "smeared"', 'support = "discrete"')
     lumped = text.replace('# form = "lumped"', 'form = "lumped"')
     cases = {"smeared": text, "midspan": lumped,
@@ -194,8 +196,11 @@ def test_a_lumped_damper_on_discrete_supports_against_the_smeared_one_on_the_sam
         comments, c = run(tmp_path, str(p), "--speed", "100", name=f"{name}.csv")
         assert np.all(np.isfinite(c["damper_reduction_db"]))
         red[name] = totals(comments)["damper_reduction_db"]
+        at = np.isin(c["band_hz"], (1000.0, 1250.0))
+        red[name + "_rail"] = c["rail_vertical_damper_reduction_db"][at]
     assert red["midspan"] == pytest.approx(red["smeared"], abs=0.5)
-    assert red["sleeper"] < red["midspan"] - 1.0
+    assert np.all(red["sleeper_rail"] < red["midspan_rail"] - 2.0)
+    assert red["sleeper"] < red["midspan"] - 0.3
 
 
 def test_a_component_the_library_adds_gets_its_columns(tmp_path, monkeypatch):

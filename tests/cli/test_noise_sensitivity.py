@@ -141,7 +141,7 @@ def test_the_header_and_console_say_what_the_levels_are(tmp_path, capsys):
         assert "per wheel-rail contact" in text
         assert "wheel-rail contact above a sleeper" in text
         assert "damper lumped, one element per bay at mid-span" in text
-        assert "modal wheel" in text
+        assert "FE wheel" in text
     assert not out.err.lstrip().startswith("#") and "band_hz" not in out.err
     totals = _totals(out.out)
     for comp in ("rail_vertical", "rail_lateral", "sleeper", "wheel"):

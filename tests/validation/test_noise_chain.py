@@ -95,10 +95,12 @@ def test_rail_receptances_refuse_a_timoshenko_track() -> None:
 def test_band_means_of_the_sharp_wheel_modes_are_converged_on_the_fine_grid(track: TrackModel
                                                                             ) -> None:
     # the interaction runs on wheel_points_per_band frequencies per band; four times as many
-    # change no band by more than 0.05 dB (rail, sleeper and wheel)
+    # change no band by more than 0.05 dB (rail, sleeper and wheel). The FE wheel's modes of
+    # n >= 2 have zeta = 1e-4: half-power widths of 0.3-1 Hz at 1.6-5 kHz, which the default
+    # 1600 per band (0.25-1.5 Hz apart) resolves and 400 did not (1 dB off at 1.6 kHz)
     bands = third_octave_bands(1600.0, 5000.0)
     a = track_response(track, bands=bands, points_per_band=4)
-    b = track_response(track, bands=bands, points_per_band=4, wheel_points_per_band=1600)
+    b = track_response(track, bands=bands, points_per_band=4, wheel_points_per_band=6400)
     assert a.wheel_power_per_r2 is not None and b.wheel_power_per_r2 is not None
     assert np.max(np.abs(10 * np.log10(b.wheel_power_per_r2 / a.wheel_power_per_r2))) < 0.05
     for c in ("rail_vertical", "sleeper"):
@@ -131,14 +133,15 @@ def test_on_discrete_supports_the_decay_integral_matches_the_trapezoid_too(track
     params = track.params.replace(damper=damper)
     disc = TrackModel(params, support="discrete", damper_form="lumped")
     bands = third_octave_bands(200.0, 2000.0)
-    d = track_response(disc, bands=bands, points_per_band=3, method="decay",
+    ring = Contact(wheel="modal")  # a broad-moded wheel: 40 points per band resolve it
+    d = track_response(disc, ring, bands=bands, points_per_band=3, method="decay",
                        wheel_points_per_band=40)
-    n = track_response(disc, bands=bands, points_per_band=3, method="numerical",
+    n = track_response(disc, ring, bands=bands, points_per_band=3, method="numerical",
                        wheel_points_per_band=40)
     diff = 10 * np.log10(n.v2_per_r2["rail_vertical"] / d.v2_per_r2["rail_vertical"])
     assert np.max(np.abs(diff)) < 2.5, diff
     assert np.sum(np.abs(diff) > 0.7) <= 1, diff
-    sm = track_response(TrackModel(params), bands=bands, points_per_band=3,
+    sm = track_response(TrackModel(params), ring, bands=bands, points_per_band=3,
                         wheel_points_per_band=40)
     low = bands.nominal_hz <= 500.0
     gap = 10 * np.log10(d.v2_per_r2["rail_vertical"] / sm.v2_per_r2["rail_vertical"])

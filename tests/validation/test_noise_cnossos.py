@@ -24,7 +24,7 @@ import pytest
 
 from railbeam._data import data_file
 from railbeam.core.decay import third_octave_bands
-from railbeam.noise import Contact, track_response
+from railbeam.noise import Contact, Radiators, track_response
 from railbeam.noise.chain import power_per_roughness
 from railbeam.noise.cnossos import (
     PER_AXLE_DB,
@@ -127,7 +127,7 @@ def test_the_cnossos_wheel_radiates_the_table_per_contact_and_interacts_as_the_m
 
 def test_our_modal_wheel_is_quieter_than_the_published_920_mm_wheel(example_track
                                                                     ) -> None:  # type: ignore[no-untyped-def]
-    w = wheel_comparison(example_track)
+    w = wheel_comparison(example_track, contact=Contact(wheel="modal"))
     d = w.difference_db
     radial = w.x >= 2500  # where the modal wheel's radial modes are (2.3-6 kHz, eq. W1)
     assert np.all(d < 0)
@@ -137,11 +137,18 @@ def test_our_modal_wheel_is_quieter_than_the_published_920_mm_wheel(example_trac
 
 def test_our_track_vs_mono_block_on_hard_pads_per_axle(example_track
                                                        ) -> None:  # type: ignore[no-untyped-def]
+    # the rail as the equivalent cylinder of the first version (the FE wheel's interaction)
+    cyl = track_response(example_track, radiators=Radiators(rail_model="cylinder"))
+    mc = track_comparison(cyl, "MH")
+    assert mc.rms_db(800, 2000) <= 3.0  # measured 1.1 dB
+    assert np.max(np.abs(mc.difference_db[(mc.x >= 800) & (mc.x <= 2000)])) <= 3.5
+    assert np.max(np.abs(mc.difference_db)) <= 8.0  # measured 7.1 dB at 250 Hz
+    assert mc.rms_db() <= 5.0  # measured 3.6 dB
+    # the default rail radiates from its outline (BEM, a plane at the foot): 3-4 dB less than
+    # the cylinder at 0.8-1.25 kHz, so further from L_H,TR there (measured 3.9 dB rms)
     mh = track_comparison(example_track, "MH")
-    assert mh.rms_db(800, 2000) <= 3.0  # measured 1.5 dB
-    assert np.max(np.abs(mh.difference_db[(mh.x >= 800) & (mh.x <= 2000)])) <= 3.5
-    assert np.max(np.abs(mh.difference_db)) <= 8.0  # measured 7.1 dB at 250 Hz
-    assert mh.rms_db() <= 5.0  # measured 3.8 dB
+    assert mh.rms_db(800, 2000) <= 4.5
+    assert mh.rms_db() <= 5.0  # measured 4.2 dB
     # the parts add up to the total and are per axle (+3 dB on the per-contact chain)
     tot = 10 * np.log10(sum(10 ** (p / 10) for p in mh.parts_db.values()))
     assert tot == pytest.approx(mh.ours_db)

@@ -144,9 +144,11 @@ def test_coupled_chain_without_lateral_contact_is_the_scalar_chain(track: TrackM
     from railbeam.noise.coupled_chain import coupled_track_response
 
     bands = third_octave_bands(1000.0, 2000.0)
-    scalar = track_response(track, bands=bands, points_per_band=3, wheel_points_per_band=60)
-    coupled = coupled_track_response(track, lateral="free", bands=bands, points_per_band=3,
-                                     wheel_points_per_band=60)
+    ring = Contact(wheel="modal")  # the ring wheel: one modal sum in both chains
+    scalar = track_response(track, ring, bands=bands, points_per_band=3,
+                            wheel_points_per_band=60)
+    coupled = coupled_track_response(track, ring, lateral="free", bands=bands,
+                                     points_per_band=3, wheel_points_per_band=60)
     assert coupled.wheel_v2["radial"] == pytest.approx(scalar.wheel_v2_per_r2, rel=1e-9)
     assert np.all(coupled.force2["lateral"] == 0)
     mindlin = coupled_track_response(track, bands=bands, points_per_band=3,

@@ -238,11 +238,10 @@ def test_bad_input() -> None:
         rail_radiation(np.zeros((2, 2)), [500.0])
 
 
-def test_chain_option_bem_and_default_unchanged() -> None:
-    """Radiators(rail_model="bem"): the rail's power is the BEM's W'/<U^2> times int |v|^2 dx.
-
-    The default (the cylinder) is still eq. (N9); the BEM values are compared with a fresh solve
-    at the nominal band centres (the cache interpolated in between: <= 1 %).
+def test_chain_default_bem_and_the_cylinder_option() -> None:
+    """Radiators() (rail_model="bem", the default): the rail's power is the BEM's W'/<U^2> times
+    int |v|^2 dx, compared with a fresh solve at the nominal band centres (the cache
+    interpolated in between: <= 1 %); the option rail_model="cylinder" is eq. (N9).
     """
     from railbeam.core.decay import third_octave_bands
     from railbeam.noise.chain import Radiators, TrackNoiseResponse, power_per_roughness
@@ -258,11 +257,13 @@ def test_chain_option_bem_and_default_unchanged() -> None:
         return TrackNoiseResponse(bands, v2, ones, {"vertical": ones, "lateral": ones},
                                   {}, radiators=rad)
 
-    default = power_per_roughness(response(Radiators()))
+    default = power_per_roughness(response(Radiators(rail_model="cylinder")))
+    assert Radiators().rail_model == "bem" and Radiators().rail_ground == "reflecting"
     np.testing.assert_allclose(default["rail_vertical"],
                                rail_power(fc, v2["rail_vertical"], 0.075), rtol=1e-14)
     for ground in ("reflecting", "none"):
-        bem = power_per_roughness(response(Radiators(rail_model="bem", rail_ground=ground)))
+        rad = Radiators() if ground == "reflecting" else Radiators(rail_ground=ground)
+        bem = power_per_roughness(response(rad))
         fresh = rail_radiation("60E1", fc, ground)  # type: ignore[arg-type]
         np.testing.assert_allclose(bem["rail_vertical"],
                                    fresh.power_vertical_w_per_m * v2["rail_vertical"], rtol=0.01)
