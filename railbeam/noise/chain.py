@@ -123,6 +123,15 @@ def _interp_log(f_new: np.ndarray, f: np.ndarray, y: np.ndarray) -> np.ndarray:
     return np.asarray(np.exp(np.interp(np.log(f_new), np.log(f), np.log(y))))
 
 
+def _effective_length(integral: np.ndarray, v0: np.ndarray, decay_db_per_m: np.ndarray,
+                      per_band: int) -> np.ndarray:
+    """The effective length int |v|^2 dx / |v(0)|^2 [m] (eq. N7's where v(0) vanishes)."""
+    fallback = integrated_square_decay(np.ones(len(v0)), np.repeat(decay_db_per_m, per_band))
+    a2 = np.abs(v0) ** 2
+    ok = a2 > 1e-30 * max(float(a2.max()), 1e-300)
+    return np.asarray(np.where(ok, integral / np.where(ok, a2, 1.0), fallback))
+
+
 def cnossos_diameter_mm(contact: Contact) -> int:
     """The CNOSSOS-EU wheel diameter [mm] of ``contact`` (2 x its rolling radius).
 
@@ -141,7 +150,8 @@ def track_response(track: TrackModel, contact: Contact | None = None,
                    radiators: Radiators | None = None, bands: ThirdOctaveBands | None = None,
                    points_per_band: int = 6, method: str = "decay",
                    x_max_m: float = 80.0, dx_m: float = 0.02,
-                   wheel_points_per_band: int = 1600) -> TrackNoiseResponse:
+                   wheel_points_per_band: int = 1600, interaction_model: str = "coupled",
+                   lateral: str = "mindlin") -> TrackNoiseResponse:
     """The track's share of the chain: per band, sound power per unit roughness.
 
     The rail's receptances (smooth in frequency on a smeared track) are computed at
@@ -149,6 +159,15 @@ def track_response(track: TrackModel, contact: Contact | None = None,
     modes are sharp (eq. W2, loss factor ~1e-3), is evaluated on a finer grid of
     ``wheel_points_per_band`` per band onto which the rail's point receptance and its integrals
     int |alpha(x)|^2 dx are interpolated (linear in log f). Band values are means over that grid.
+
+    ``interaction_model="coupled"`` (default, for the wheels with modes, "fe" and "modal") solves
+    the vertical-lateral contact of :mod:`railbeam.noise.interaction2` (eqs. I1-I2: the normal
+    and, per ``lateral``, the tangential contact spring; the wheel's 2 x 2 receptance radial and
+    axial) and radiates the wheel for both forces; the rail's vertical velocity at the contact
+    and its lateral velocity at the head side then scale the rail's integrals int |v|^2 dx
+    through the effective lengths int |alpha(x)|^2 dx / |alpha(0)|^2 of eq. (N7) (or of the
+    trapezoid). ``"vertical"`` is the scalar interaction of eqs. (N3)-(N5), the vertical force
+    alone (the mass-only and CNOSSOS wheels always use it: they have no axial receptance).
 
     Args:
         track: a 7-DOF ``TrackModel``, smeared or discrete supports (see
@@ -162,6 +181,10 @@ def track_response(track: TrackModel, contact: Contact | None = None,
         x_max_m: integration range of "numerical" [m].
         dx_m: integration step of "numerical" [m].
         wheel_points_per_band: frequencies per band of the interaction (>= points_per_band).
+        interaction_model: "coupled" (default) or "vertical" (see above).
+        lateral: the tangential contact of the coupled interaction ("mindlin", "rigid" or
+            "free"; :data:`railbeam.noise.interaction2.LATERAL_CONTACT_OPTIONS` but "creep", which
+            depends on the speed).
 
     Returns:
         :class:`TrackNoiseResponse`.
@@ -171,6 +194,12 @@ def track_response(track: TrackModel, contact: Contact | None = None,
     """
     if method not in ("decay", "numerical"):
         raise ValueError(f"method must be 'decay' or 'numerical', got {method!r}")
+    if interaction_model not in ("coupled", "vertical"):
+        raise ValueError(f"interaction_model must be 'coupled' or 'vertical', got "
+                         f"{interaction_model!r}")
+    if lateral not in ("mindlin", "rigid", "free"):
+        raise ValueError(f"lateral must be 'mindlin', 'rigid' or 'free' (the chain's response "
+                         f"does not depend on the speed, creep does), got {lateral!r}")
     if wheel_points_per_band < points_per_band:
         raise ValueError(f"wheel_points_per_band ({wheel_points_per_band}) must be >= "
                          f"points_per_band ({points_per_band})")
@@ -194,16 +223,34 @@ def track_response(track: TrackModel, contact: Contact | None = None,
     ff = b.sample(wheel_points_per_band).ravel()
     alpha_r = _interp_complex(ff, f, rr.vertical)
     act = interaction(alpha_r, c.wheel_receptance(ff), c.contact_receptance(ff), ff)
-    force2 = np.abs(act.rail_vertical / (1j * 2 * np.pi * ff * alpha_r)) ** 2  # |F / r|^2
-    w2f2 = (2 * np.pi * ff) ** 2 * force2
-    iv = w2f2 * _interp_log(ff, f, jv)
-    il = w2f2 * _interp_log(ff, f, jl)
-    sleeper = w2f2 * _interp_log(ff, f, np.abs(rr.sleeper_transfer) ** 2 * jv)
     n = wheel_points_per_band
-    if c.wheel == "cnossos":  # radiated power per unit roughness from the Directive's table
-        wheel_band = cnossos_wheel_power(b.nominal_hz, cnossos_diameter_mm(c))
+    if interaction_model == "coupled" and c.wheel in ("fe", "modal"):
+        from railbeam.noise.coupled_chain import default_wheel_modes, fine_interaction
+        from railbeam.noise.wheel_radiation import wheel_sound_power
+
+        wm = default_wheel_modes(c)
+        cpl = fine_interaction(track, c, wm, f, ff, lateral)
+        assert cpl.rail_lateral_head is not None
+        length_v = _interp_log(ff, f, _effective_length(jv, rr.vertical, decay["vertical"],
+                                                         points_per_band))
+        length_l = _interp_log(ff, f, _effective_length(jl, rr.lateral, decay["lateral"],
+                                                         points_per_band))
+        iv = np.abs(cpl.rail_velocity[:, 0]) ** 2 * length_v
+        il = np.abs(cpl.rail_lateral_head) ** 2 * length_l
+        sleeper = np.abs(_interp_complex(ff, f, rr.sleeper_transfer)) ** 2 * iv
+        wheel_v2 = np.abs(cpl.wheel_velocity[:, 0]) ** 2
+        wheel_band = _band_mean(wheel_sound_power(wm, ff, -cpl.force).total, n)
     else:
-        wheel_band = _band_mean(c.wheel_power(ff, np.sqrt(force2)), n)
+        force2 = np.abs(act.rail_vertical / (1j * 2 * np.pi * ff * alpha_r)) ** 2  # |F / r|^2
+        w2f2 = (2 * np.pi * ff) ** 2 * force2
+        iv = w2f2 * _interp_log(ff, f, jv)
+        il = w2f2 * _interp_log(ff, f, jl)
+        sleeper = w2f2 * _interp_log(ff, f, np.abs(rr.sleeper_transfer) ** 2 * jv)
+        wheel_v2 = np.abs(act.wheel) ** 2
+        if c.wheel == "cnossos":  # radiated power per unit roughness from the Directive's table
+            wheel_band = cnossos_wheel_power(b.nominal_hz, cnossos_diameter_mm(c))
+        else:
+            wheel_band = _band_mean(c.wheel_power(ff, np.sqrt(force2)), n)
     v2 = {"rail_vertical": _band_mean(iv, n), "rail_lateral": _band_mean(il, n),
           "sleeper": _band_mean(sleeper, n)}
     shares = {"rail": _band_mean(act.share_rail, n), "wheel": _band_mean(act.share_wheel, n),
@@ -215,8 +262,8 @@ def track_response(track: TrackModel, contact: Contact | None = None,
             raise ValueError("Radiators(rail_model='bem') radiates the rail's outline, but the "
                              "track's section has none: build it with RailSection.from_outline "
                              "or a library rail, or use Radiators(rail_model='cylinder')")
-    return TrackNoiseResponse(b, v2, _band_mean(np.abs(act.wheel) ** 2, n), decay, shares, c,
-                              rad, track.params.sleeper_spacing, wheel_band, outline)
+    return TrackNoiseResponse(b, v2, _band_mean(wheel_v2, n), decay, shares, c, rad,
+                              track.params.sleeper_spacing, wheel_band, outline)
 
 
 @dataclass(frozen=True)

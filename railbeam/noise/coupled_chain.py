@@ -20,6 +20,7 @@ import numpy as np
 from railbeam.core.decay import ThirdOctaveBands, third_octave_bands
 from railbeam.noise.interaction import Contact
 from railbeam.noise.interaction2 import (
+    CoupledInteraction,
     contact_stiffness_matrix,
     coupled_interaction,
     rail_receptance_matrix,
@@ -54,6 +55,32 @@ def _interp_complex(f_new: np.ndarray, f: np.ndarray, y: np.ndarray) -> np.ndarr
     return np.asarray(np.interp(ln, lf, y.real) + 1j * np.interp(ln, lf, y.imag))
 
 
+def default_wheel_modes(contact: Contact, radiator: WheelRadiator | None = None) -> WheelModes:
+    """The wheel of ``contact`` as :class:`WheelModes` (the ring wheel or the FE wheel)."""
+    wm = contact.wheel_model
+    return from_modal_wheel(wm) if isinstance(wm, ModalWheel) else wm.wheel_modes(radiator)
+
+
+def fine_interaction(track: TrackModel, contact: Contact, wheel: WheelModes, freq_hz: np.ndarray,
+                     fine_hz: np.ndarray, lateral: str = "mindlin",
+                     speed_m_s: float | None = None) -> CoupledInteraction:
+    """Eqs. (I1)-(I2) on the fine grid ``fine_hz``, the rail's receptances solved at ``freq_hz``.
+
+    The rail's 2 x 2 receptance at the contact and its head-side lateral row are solved at
+    ``freq_hz`` and interpolated (real and imaginary parts, linear in log f) onto ``fine_hz``,
+    where the wheel's sharp modes are resolved; the normal spring is the contact's own (eq. N6
+    on the circle or E5 on the ellipse, per ``contact.shape``), the lateral one per ``lateral``.
+    """
+    ar, head = rail_receptance_matrix(track, freq_hz, contact)
+    ff = np.asarray(fine_hz, dtype=float)
+    arf = np.stack([np.stack([_interp_complex(ff, freq_hz, ar[:, i, j]) for j in range(2)],
+                             axis=-1) for i in range(2)], axis=1)
+    headf = np.stack([_interp_complex(ff, freq_hz, head[:, j]) for j in range(2)], axis=-1)
+    kc = contact_stiffness_matrix(contact.ellipse, lateral, ff, speed_m_s).astype(complex)
+    kc[..., 0, 0] = contact.stiffness_n_per_m  # eq. N6 (circle) or E5 (ellipse)
+    return coupled_interaction(arf, wheel.receptance_matrix(ff), kc, ff, headf)
+
+
 def coupled_track_response(track: TrackModel, contact: Contact | None = None,
                            wheel: WheelModes | None = None,
                            radiator: WheelRadiator | None = None, lateral: str = "mindlin",
@@ -82,21 +109,11 @@ def coupled_track_response(track: TrackModel, contact: Contact | None = None,
         raise ValueError(f"wheel_points_per_band ({wheel_points_per_band}) must be >= "
                          f"points_per_band ({points_per_band})")
     c = contact if contact is not None else Contact()
-    if wheel is not None:
-        w = wheel
-    else:
-        wm = c.wheel_model
-        w = from_modal_wheel(wm) if isinstance(wm, ModalWheel) else wm.wheel_modes(radiator)
+    w = wheel if wheel is not None else default_wheel_modes(c, radiator)
     b = bands if bands is not None else third_octave_bands(100.0, 5000.0)
     f = b.sample(points_per_band).ravel()
-    ar, head = rail_receptance_matrix(track, f, c)
     ff = b.sample(wheel_points_per_band).ravel()
-    arf = np.stack([np.stack([_interp_complex(ff, f, ar[:, i, j]) for j in range(2)], axis=-1)
-                    for i in range(2)], axis=1)
-    headf = np.stack([_interp_complex(ff, f, head[:, j]) for j in range(2)], axis=-1)
-    kc = contact_stiffness_matrix(c.ellipse, lateral, ff, speed_m_s).astype(complex)
-    kc[..., 0, 0] = c.stiffness_n_per_m  # eq. N6 (circle) or E5 (ellipse), per ``contact.shape``
-    out = coupled_interaction(arf, w.receptance_matrix(ff), kc, ff, headf)
+    out = fine_interaction(track, c, w, f, ff, lateral, speed_m_s)
     power = wheel_sound_power(w, ff, -out.force, radiator)
     n = wheel_points_per_band
 

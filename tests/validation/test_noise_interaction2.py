@@ -146,7 +146,7 @@ def test_coupled_chain_without_lateral_contact_is_the_scalar_chain(track: TrackM
     bands = third_octave_bands(1000.0, 2000.0)
     ring = Contact(wheel="modal")  # the ring wheel: one modal sum in both chains
     scalar = track_response(track, ring, bands=bands, points_per_band=3,
-                            wheel_points_per_band=60)
+                            wheel_points_per_band=60, interaction_model="vertical")
     coupled = coupled_track_response(track, ring, lateral="free", bands=bands,
                                      points_per_band=3, wheel_points_per_band=60)
     assert coupled.wheel_v2["radial"] == pytest.approx(scalar.wheel_v2_per_r2, rel=1e-9)
@@ -154,6 +154,11 @@ def test_coupled_chain_without_lateral_contact_is_the_scalar_chain(track: TrackM
     mindlin = coupled_track_response(track, bands=bands, points_per_band=3,
                                      wheel_points_per_band=60)
     assert np.all(mindlin.force2["lateral"] > 0) and np.all(mindlin.wheel_v2["axial"] > 0)
+    # the chain's default is the coupled contact: its wheel is the coupled chain's
+    default = track_response(track, bands=bands, points_per_band=3, wheel_points_per_band=60)
+    fe = coupled_track_response(track, bands=bands, points_per_band=3, wheel_points_per_band=60)
+    assert default.wheel_power_per_r2 == pytest.approx(fe.wheel_power_per_r2, rel=1e-9)
+    assert default.wheel_v2_per_r2 == pytest.approx(fe.wheel_v2["radial"], rel=1e-9)
 
 
 def test_creep_lateral_contact_tends_to_mindlin_at_high_frequency_and_to_a_damper_below() -> None:
