@@ -56,8 +56,8 @@ from railbeam._extras import require
 from railbeam._validate import positive
 from railbeam.noise.wheel_geometry import WheelGeometry, load_wheel_geometry
 
-__all__ = ["AxisymmetricModel", "OrderModes", "classify", "order_harmonic_response",
-           "order_static_response", "theta_weight", "wheel_model"]
+__all__ = ["AxisymmetricModel", "OrderModes", "classify", "locate_in_quads",
+           "order_harmonic_response", "order_static_response", "theta_weight", "wheel_model"]
 
 #: the families a mode can be classified into
 FAMILIES = ("axial", "radial", "circumferential")
@@ -179,9 +179,25 @@ class AxisymmetricModel:
         return np.setdiff1d(np.arange(3 * ns), clamped)
 
     def probe(self, rz: tuple[float, float] | np.ndarray) -> sp.csr_matrix:
-        """Interpolation rows (npts, n_scalar) of the scalar field at points (2, npts) or (r, z)."""
+        """Interpolation rows (npts, n_scalar) of the scalar field at points (2, npts) or (r, z).
+
+        Points on the section's boundary (the contact on the tread) are inside: each point is
+        located by :func:`locate_in_quads` (a tolerance of 1e-9 of the element), not by
+        scikit-fem's finder, whose machine-epsilon test rejects a boundary point whenever the
+        round-off of its barycentric coordinates falls below -eps.
+
+        Raises:
+            ValueError: a point outside the section, named with its (r, z).
+        """
         p = np.asarray(rz, dtype=float).reshape(2, -1)
-        return sp.csr_matrix(self.basis.probes(p))
+        b = self.basis
+        cells = locate_in_quads(b.mesh.p, b.mesh.t, p)
+        ref = b.mapping.invF(p[:, :, None], tind=cells)  # reference coordinates, clipped to [0, 1]
+        phis = np.array([np.asarray(b.elem.gbasis(b.mapping, ref, k, tind=cells)[0])
+                         for k in range(b.Nbfun)]).reshape(b.Nbfun, p.shape[1])
+        rows = np.tile(np.arange(p.shape[1]), b.Nbfun)
+        cols = b.element_dofs[:, cells]
+        return sp.csr_matrix((phis.ravel(), (rows, cols.ravel())), shape=(p.shape[1], b.N))
 
     @cached_property
     def contact_rows(self) -> sp.csr_matrix:
@@ -258,6 +274,52 @@ class AxisymmetricModel:
             big = col[np.abs(col) > threshold * np.abs(col).max()]
             out[k] = int(np.count_nonzero(np.diff(np.sign(big)) != 0))
         return out
+
+
+def locate_in_quads(points: np.ndarray, quads: np.ndarray, xy: np.ndarray,
+                    tol: float = 1e-9) -> np.ndarray:
+    """The quadrilateral holding each point, its boundary included (npts,).
+
+    Each convex quad (corners 0, 1, 2, 3 counter-clockwise) is split into the triangles
+    (0, 1, 3) and (1, 2, 3), which cover the same polygon (a bilinear quad has straight edges);
+    a point belongs to the triangle whose smallest barycentric coordinate is the largest, and
+    is inside when that coordinate is >= -tol (a fraction of the element). Vectorised over
+    points x triangles.
+
+    Args:
+        points: mesh nodes (2, np) [m].
+        quads: quadrilaterals (4, ne).
+        xy: points to locate (2, npts) [m].
+        tol: tolerance on the barycentric coordinates.
+
+    Returns:
+        Quad indices (npts,).
+
+    Raises:
+        ValueError: a point outside the mesh (its coordinates named).
+
+    Example:
+        >>> p = np.array([[0.0, 1.0, 1.0, 0.0, 2.0, 2.0], [0.0, 0.0, 1.0, 1.0, 0.0, 1.0]])
+        >>> q = np.array([[0, 1], [1, 4], [2, 5], [3, 2]])
+        >>> locate_in_quads(p, q, np.array([[2.0, 1.5, 0.5], [0.5, 0.0, 1.0]])).tolist()  # edges
+        [1, 1, 0]
+    """
+    p, t = np.asarray(points, float), np.asarray(quads)
+    x = np.asarray(xy, dtype=float).reshape(2, -1)
+    tri = np.hstack([t[[0, 1, 3]], t[[1, 2, 3]]])  # (3, 2 ne)
+    a, b, c = p[:, tri[0]], p[:, tri[1]], p[:, tri[2]]  # (2, nt)
+    det = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])  # (nt,)
+    dx, dy = x[0][:, None] - a[0], x[1][:, None] - a[1]  # (npts, nt)
+    l1 = (dx * (c[1] - a[1]) - dy * (c[0] - a[0])) / det
+    l2 = ((b[0] - a[0]) * dy - (b[1] - a[1]) * dx) / det
+    worst = np.minimum(np.minimum(l1, l2), 1 - l1 - l2)
+    best = np.argmax(worst, axis=1)
+    bad = worst[np.arange(x.shape[1]), best] < -tol
+    if np.any(bad):
+        r, z = x[:, np.flatnonzero(bad)[0]]
+        raise ValueError(f"the point (r, z) = ({1e3 * r:.6g}, {1e3 * z:.6g}) mm lies outside "
+                         f"the section's mesh ({int(bad.sum())} of {x.shape[1]} points outside)")
+    return np.asarray(best % t.shape[1])
 
 
 def classify(model: AxisymmetricModel, om: OrderModes) -> tuple[list[str], np.ndarray]:

@@ -99,12 +99,25 @@ class WheelGeometry:
         for (lo, hi), (zc, name) in (((self.hub_z_m), (web[0, 1], "hub_z_m")),
                                      ((self.rim_z_m), (web[-1, 1], "rim_z_m"))):
             if not lo < zc - t2 < zc + t2 < hi:
-                raise ValueError(f"the web's faces at its ends must lie inside {name} = "
-                                 f"{(lo, hi)}, got {(zc - t2, zc + t2)}")
+                raise ValueError(
+                    f"web_thickness_m = {self.web_thickness_m:.6g} m puts the web's faces at "
+                    f"z = ({zc - t2:.6g}, {zc + t2:.6g}) m, which must lie strictly inside "
+                    f"{name} = {(lo, hi)} (web_centreline_m z = {zc:.6g} m there)")
         b0, b1 = self.flange_base_z_m
-        if not (np.isclose(b0, self.rim_z_m[0]) and b1 < web[-1, 1] - t2):
-            raise ValueError("flange_base_z_m must start at the rim's back face and end before "
-                             f"the web's face, got {self.flange_base_z_m}")
+        if not np.isclose(b0, self.rim_z_m[0]):
+            raise ValueError("flange_base_z_m must start at the rim's back face rim_z_m[0] = "
+                             f"{self.rim_z_m[0]}, got {self.flange_base_z_m}")
+        if not b1 < web[-1, 1] - t2:
+            raise ValueError(
+                f"web_thickness_m = {self.web_thickness_m:.6g} m puts the web's back face at "
+                f"z = {web[-1, 1] - t2:.6g} m at the rim, which must lie beyond the flange's "
+                f"base flange_base_z_m[1] = {b1:.6g} m")
+        t0, t1 = self.flange_tip_z_m
+        if t1 - t0 > b1 - b0:
+            # the flange block's divisions along z follow its longer side: a tip wider than the
+            # base would put nodes on the rim's edge that the rim does not have (a hanging node)
+            raise ValueError(f"flange_tip_z_m {self.flange_tip_z_m} must not be wider than the "
+                             f"flange's base flange_base_z_m {self.flange_base_z_m}")
         if not (np.isclose(self.contact_radius_m, self.tread_radius_m)
                 and b1 <= self.contact_z_m <= self.rim_z_m[1]):
             raise ValueError("the contact must lie on the tread (contact_radius_m = "
