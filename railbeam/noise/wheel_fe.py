@@ -20,10 +20,20 @@ times that. For n = 0 the (U_r, U_z) and U_t equations decouple: U_t alone is th
 
 Orientation "B" (u_r ~ sin n theta, ...) has the same frequencies for n >= 1; at the contact
 (theta = 0) its radial and axial displacements vanish, so it adds nothing to the radial / axial
-receptances, which are then (modal superposition, modal damping ratios zeta_k)::
+receptances, which are then (modal superposition with hysteretic damping, loss factor
+eta_k = 2 zeta_k of the modal damping ratio; eq. (M1) of :mod:`railbeam.noise.wheel_modes`, the
+chain's one modal sum, which :class:`railbeam.noise.wheel_fe_modes.FEWheel` calls)::
 
-    H_ij(w) = sum_n sum_k phi_i,k phi_j,k / (w_k^2 - w^2 + 2 i zeta_k w w_k),
+    H_ij(w) = sum_n sum_k phi_i,k phi_j,k / (w_k^2 (1 + i eta_k) - w^2),
     phi_k = U_k(contact) / sqrt(c_n)          (i, j in radial, axial)
+
+With one loss factor per order (as the default damping) the sum over all of an order's modes
+is exactly the direct solve of (K_n (1 + i eta_n) - w^2 M) (:func:`order_harmonic_response`).
+At a resonance the viscous form 2 i zeta w w_k gives the same peak (w = w_k); away from it the
+two differ in the imaginary part of the denominator by the factor w / w_k: on the cached wheel
+(50 Hz - 6 kHz) by 7e-4 of |H| at the resonances, 1.3 % below the first mode, a median 0.5 %
+of the complex value (0.01 % of |H|) between the modes, and more only near anti-resonances,
+where the damping sets the small |H| (tests/validation/test_wheel_receptance.py).
 
 A point force F at theta = 0 loads each order with the whole F (int F delta(theta) cos(0) = F),
 and the order's response is U_n = K_n^-1 e F / c_n; :func:`order_static_response` and

@@ -269,35 +269,33 @@ class FEWheel:
         """The mode table (the cache by default, read once)."""
         return read_modes() if self.modes is None else self.modes
 
-    def _modal_terms(self, freq_hz: np.ndarray) -> tuple[FEModeTable, np.ndarray]:
-        t = self.table
+    def _modal_terms(self, freq_hz: np.ndarray) -> tuple[WheelModes, np.ndarray]:
+        """The wheel's modes as :class:`WheelModes` and their factors (nf, n_modes), eq. (M1)."""
         f = np.asarray(freq_hz, dtype=float)
         if f.ndim != 1 or np.any(~np.isfinite(f)) or np.any(f <= 0):
             raise ValueError("freq_hz must be a 1-D array of finite frequencies > 0")
-        w = 2 * np.pi * f[:, None]
-        wk = 2 * np.pi * t.freq_hz[None, :]
-        return t, 1.0 / (wk**2 - w**2 + 2j * t.damping_ratio * w * wk)
+        wm = self.wheel_modes()
+        return wm, wm.modal_factors(f)
 
     def receptance_matrix(self, freq_hz: np.ndarray) -> np.ndarray:
-        """The 2 x 2 contact receptance (nf, 2, 2) [m/N]: [[rr, rz], [zr, zz]] (module signs)."""
-        t, d = self._modal_terms(freq_hz)
-        phi = np.stack([t.phi_radial, t.phi_axial])  # (2, nm)
-        h = np.einsum("im,jm,fm->fij", phi, phi, d)
-        if self.rigid_body:
-            rigid = -1.0 / (self.mass_kg * (2 * np.pi * np.asarray(freq_hz, float)) ** 2)
-            h[:, 0, 0] += rigid
-            h[:, 1, 1] += rigid
-        return np.asarray(h)
+        """The 2 x 2 contact receptance (nf, 2, 2) [m/N]: [[rr, rz], [zr, zz]] (module signs).
+
+        The one modal sum of the chain: :meth:`WheelModes.receptance_matrix` (eq. M1 of
+        :mod:`railbeam.noise.wheel_modes`, hysteretic damping, loss factor eta = 2 zeta) of
+        :meth:`wheel_modes`, the rigid-body line included when ``rigid_body``.
+        """
+        self._modal_terms(freq_hz)  # the frequency check, with this method's message
+        return self.wheel_modes().receptance_matrix(np.asarray(freq_hz, dtype=float))
 
     def receptance(self, freq_hz: np.ndarray) -> np.ndarray:
         """The radial point receptance at the contact [m/N] (the chain's alpha_w), (nf,)."""
         return np.asarray(self.receptance_matrix(freq_hz)[:, 0, 0])
 
     def modal_receptances(self, freq_hz: np.ndarray) -> np.ndarray:
-        """Each order's radial receptance at the contact (nf, n_max + 1) [m/N]."""
-        t, d = self._modal_terms(freq_hz)
-        out = np.zeros((d.shape[0], int(t.n.max()) + 1), dtype=complex)
-        np.add.at(out.T, t.n, (t.phi_radial**2 * d).T)
+        """Each order's radial receptance at the contact (nf, n_max + 1) [m/N] (eq. M1's terms)."""
+        wm, d = self._modal_terms(freq_hz)
+        out = np.zeros((d.shape[0], int(self.table.n.max()) + 1), dtype=complex)
+        np.add.at(out.T, wm.n, (wm.shapes()[:, 0] ** 2 * d).T)
         return out
 
     def sound_power(self, freq_hz: np.ndarray, force: np.ndarray, modal: bool = True

@@ -83,8 +83,8 @@ class WheelModes:
         if np.any(np.abs(arrays["cross_sign"]) != 1):
             raise ValueError("cross_sign must be +1 or -1 for every mode")
         eta = np.broadcast_to(np.asarray(self.loss_factor, dtype=float), (size,))
-        if np.any(~np.isfinite(eta)) or np.any(eta <= 0) or np.any(eta > 0.5):
-            raise ValueError("loss_factor must be in (0, 0.5]")
+        if np.any(~np.isfinite(eta)) or np.any(eta <= 0) or np.any(eta > 1.0):
+            raise ValueError("loss_factor must be in (0, 1]")
         for name in ("rigid_mass_vertical_kg", "rigid_mass_lateral_kg"):
             v = float(getattr(self, name))
             if not (v > 0):

@@ -272,9 +272,9 @@ def test_bad_geometry_is_refused_with_the_parameter_named() -> None:
 
 
 def test_fe_wheel_as_wheel_modes_keeps_the_receptance_and_the_surface_integral() -> None:
-    """The per-mode interface of the FE wheel: the same 2 x 2 receptance off resonance
-    (hysteretic 2 zeta against viscous zeta: equal to O(zeta^2) away from the peaks) and
-    S * s = the FE's integral of the mean-square normal displacement over the faces."""
+    """The per-mode interface of the FE wheel: the same 2 x 2 receptance (one modal sum,
+    tests/validation/test_wheel_receptance.py) and S * s = the FE's integral of the
+    mean-square normal displacement over the faces."""
     from railbeam.noise.wheel_radiation import WheelRadiator
 
     fe = FEWheel()
