@@ -11,10 +11,17 @@ and rim sides) and radially facing surfaces (tread, rim underside, hub) [1/kg] a
 ``data/wheel_fe_920_modes.csv`` holds the default wheel's table (``python -m
 railbeam.noise.wheel_fe_modes`` regenerates it; a test compares it with a fresh solve).
 
-Modal damping (an ASSUMPTION with a source): the damping ratios of a solid wheel as used for the
-TWINS-type wheel model in Thompson (2009) "Railway Noise and Vibration", ch. 5: zeta = 1e-3 for
-n = 0, 1e-2 for n = 1 (modes coupled to the axle's bending) and 1e-4 for n >= 2 (recalled from
-the book, not verified offline; pass ``damping=`` to change them).
+Modal damping (an ASSUMPTION, not sourced): zeta = 1e-3 for n = 0, 1e-2 for n = 1 (modes
+coupled to the axle's bending) and 1e-4 for n >= 2, the values recalled from the TWINS-type wheel
+model of Thompson (2009) "Railway Noise and Vibration", ch. 5, NOT verified: a search of the
+public pages, documentation, code and issue corpora (Dec 2026; "railway wheel modal damping
+ratio", "TWINS wheel damping loss factor", "wheel squeal modal damping", ...) found no readable
+text stating railway-wheel modal damping values. Where they are likely published (titles found,
+numbers not readable): Wu & Thompson (2001), ISVR Technical Memorandum 859 (a "simplified modal
+wheel model"); Strasberg, Perfect & Elliott (1978), "Properties of railway wheels", Canadian
+Acoustics 6(2) 28-40 (laboratory data on four wheels). The receptances use them as hysteretic
+loss factors eta = 2 zeta (:mod:`railbeam.noise.wheel_modes`, eq. M1); pass ``damping=`` to
+change them.
 
 :class:`FEWheel` has the interface of :class:`railbeam.noise.wheel.ModalWheel` that
 :class:`railbeam.noise.Contact` uses (``receptance``, ``sound_power``, ``mass_kg``) plus
@@ -59,7 +66,11 @@ CSV_COLUMNS = ("n", "family", "nodal_circles", "frequency_hz", "damping_ratio",
 
 
 def twins_damping(n: np.ndarray, family: list[str] | None = None) -> np.ndarray:
-    """Modal damping ratios: 1e-3 (n = 0), 1e-2 (n = 1), 1e-4 (n >= 2) (see the module)."""
+    """Modal damping ratios: 1e-3 (n = 0), 1e-2 (n = 1), 1e-4 (n >= 2).
+
+    An ASSUMPTION: recalled from Thompson (2009), ch. 5, not verified; no citable source of
+    railway-wheel modal damping values was found (the module docstring lists the search).
+    """
     n = np.asarray(n)
     return np.where(n == 0, 1e-3, np.where(n == 1, 1e-2, 1e-4))
 
