@@ -20,12 +20,13 @@ measured curve:
 ``decay_rate_db_per_m``
     the track decay rate (EN 15461) [dB/m], > 0.
 
-:func:`campaign_measurement` makes the measurement a fit uses from one section and campaign:
-per band and direction the MEAN over the rails measured, with the range over the rails (min,
-max) as the measurement's spread; :attr:`CampaignMeasurement.rails` says which rails went into
-each direction (a direction measured on one rail only is that rail's curve). It is the same
-arithmetic as the fits of the rail-damper chapter. ``railbeam fit FILE --section B2 --campaign
-2013-01`` reads such a file.
+:func:`campaign_curves` reads every curve of such a file (the one reader of the format, the
+book's included); :func:`campaign_measurement` makes the measurement a fit uses from one
+section and campaign: per band and direction the MEAN over the rails measured, with the range
+over the rails (min, max) as the measurement's spread; :attr:`CampaignMeasurement.rails` says
+which rails went into each direction (a direction measured on one rail only is that rail's
+curve). It is the same arithmetic as the fits of the rail-damper chapter. ``railbeam fit FILE
+--section B2 --campaign 2013-01`` reads such a file.
 
 Example:
     >>> from railbeam._data import data_file
@@ -128,8 +129,94 @@ def is_campaign_file(path: str | Path) -> bool:
     return False
 
 
+@dataclass(frozen=True)
+class MeasuredCurve:
+    """One measured decay-rate curve of a campaign file: one section, date, rail, direction.
+
+    Attributes:
+        section: the section.
+        date: the measurement date ``YYYY-MM-DD``.
+        rail: ``left`` or ``right``.
+        direction: ``vertical`` or ``lateral``.
+        band_hz: the band centres [Hz], ascending, (nb,).
+        decay_rate_db_per_m: the decay rate per band [dB/m], (nb,).
+        columns: the file's other columns as text, from the curve's first row (e.g. ``damper``,
+            ``air_temperature_c``).
+        line: the line of the curve's first row in the file.
+    """
+
+    section: str
+    date: str
+    rail: str
+    direction: str
+    band_hz: np.ndarray
+    decay_rate_db_per_m: np.ndarray
+    columns: dict[str, str]
+    line: int
+
+    @property
+    def campaign(self) -> str:
+        """The campaign: the month ``YYYY-MM`` of the date."""
+        return self.date[:7]
+
+
+def campaign_curves(path: str | Path) -> list[MeasuredCurve]:
+    """Every measured curve of a campaign file (the format of the module docstring).
+
+    Args:
+        path: the campaign file.
+
+    Returns:
+        One :class:`MeasuredCurve` per (section, date, rail, direction), bands ascending, in the
+        order the curves first appear in the file.
+
+    Raises:
+        OSError: the file cannot be read.
+        ValueError: not in the format, a date not ``YYYY-MM-DD``, an unknown rail or direction,
+            an empty section, a value that is not a finite number, a band or decay rate <= 0, or
+            a band given twice in a curve; the message names the file and the line.
+    """
+    p = Path(path)
+    rows, _header = _rows(p)
+    groups: dict[tuple[str, str, str, str], tuple[int, dict[str, str], dict[float, float]]] = {}
+    for line, rec in rows:
+        where = f"{p}, line {line}"
+        date = rec["date"]
+        if len(date) != 10 or date[4] != "-" or date[7] != "-" or not date[:4].isdigit():
+            raise ValueError(f"{where}: date must be YYYY-MM-DD, got {date!r}")
+        for key, allowed in (("rail", _RAILS), ("direction", _DIRECTIONS)):
+            if rec[key] not in allowed:
+                raise ValueError(f"{where}: {key} must be one of {', '.join(allowed)}, got "
+                                 f"{rec[key]!r}")
+        if not rec["section"]:
+            raise ValueError(f"{where}: section is empty")
+        band = csv_number(rec["band_hz"], "band_hz", where)
+        rate = csv_number(rec["decay_rate_db_per_m"], "decay_rate_db_per_m", where)
+        if band <= 0 or rate <= 0:
+            raise ValueError(f"{where}: band_hz and decay_rate_db_per_m must be > 0, got "
+                             f"{band:g} and {rate:g}")
+        curve = (rec["section"], date, rec["rail"], rec["direction"])
+        if curve not in groups:
+            groups[curve] = (line, {k: v for k, v in rec.items()
+                                    if k not in CAMPAIGN_REQUIRED}, {})
+        bands = groups[curve][2]
+        if band in bands:
+            raise ValueError(f"{where}: band {band:g} Hz given twice for the {rec['rail']} rail, "
+                             f"{rec['direction']}, section {rec['section']}, date {date}")
+        bands[band] = rate
+    out = []
+    for (section, date, rail, direction), (line, cols, bands) in groups.items():
+        f = np.array(sorted(bands))
+        out.append(MeasuredCurve(section, date, rail, direction, f,
+                                 np.array([bands[b] for b in f]), cols, line))
+    return out
+
+
 def campaign_measurement(path: str | Path, section: str, campaign: str) -> CampaignMeasurement:
     """The measurement of one section and campaign of a campaign file (module docstring).
+
+    The curves are those of :func:`campaign_curves`; a rail measured on two dates of one
+    campaign is one curve of their bands.
 
     Args:
         path: the campaign file.
@@ -146,41 +233,27 @@ def campaign_measurement(path: str | Path, section: str, campaign: str) -> Campa
             direction measured in different bands.
     """
     p = Path(path)
-    rows, _header = _rows(p)
+    all_curves = campaign_curves(p)
     curves: dict[tuple[str, str], dict[float, float]] = {}
     dates: set[str] = set()
-    sections: set[str] = set()
-    campaigns: set[str] = set()
-    for line, rec in rows:
-        where = f"{p}, line {line}"
-        date = rec["date"]
-        if len(date) != 10 or date[4] != "-" or date[7] != "-" or not date[:4].isdigit():
-            raise ValueError(f"{where}: date must be YYYY-MM-DD, got {date!r}")
-        for key, allowed in (("rail", _RAILS), ("direction", _DIRECTIONS)):
-            if rec[key] not in allowed:
-                raise ValueError(f"{where}: {key} must be one of {', '.join(allowed)}, got "
-                                 f"{rec[key]!r}")
-        if not rec["section"]:
-            raise ValueError(f"{where}: section is empty")
-        sections.add(rec["section"])
-        campaigns.add(date[:7])
-        band = csv_number(rec["band_hz"], "band_hz", where)
-        rate = csv_number(rec["decay_rate_db_per_m"], "decay_rate_db_per_m", where)
-        if band <= 0 or rate <= 0:
-            raise ValueError(f"{where}: band_hz and decay_rate_db_per_m must be > 0, got "
-                             f"{band:g} and {rate:g}")
-        if rec["section"] != section or date[:7] != campaign:
+    for cv in all_curves:
+        if cv.section != section or cv.campaign != campaign:
             continue
-        dates.add(date)
-        c = curves.setdefault((rec["direction"], rec["rail"]), {})
-        if band in c:
-            raise ValueError(f"{where}: band {band:g} Hz given twice for the {rec['rail']} rail, "
-                             f"{rec['direction']}, section {section}, campaign {campaign}")
-        c[band] = rate
+        dates.add(cv.date)
+        c = curves.setdefault((cv.direction, cv.rail), {})
+        for band, rate in zip(cv.band_hz.tolist(), cv.decay_rate_db_per_m.tolist(),
+                              strict=True):
+            if band in c:
+                raise ValueError(f"{p}, line {cv.line}: band {band:g} Hz given twice for the "
+                                 f"{cv.rail} rail, {cv.direction}, section {section}, "
+                                 f"campaign {campaign}")
+            c[band] = rate
     if not curves:
+        sections = {cv.section for cv in all_curves}
         if section not in sections:
             raise ValueError(f"{p}: no section {section!r} (--section); the file has "
                              f"{', '.join(sorted(sections))}")
+        campaigns = {cv.campaign for cv in all_curves}
         raise ValueError(f"{p}: section {section} has no curves in campaign {campaign!r} "
                          f"(--campaign, YYYY-MM); the file has {', '.join(sorted(campaigns))}")
     band_col: list[float] = []
@@ -211,5 +284,5 @@ def campaign_measurement(path: str | Path, section: str, campaign: str) -> Campa
     return CampaignMeasurement(meas, section, campaign, tuple(sorted(dates)), rails)
 
 
-__all__ = ["CAMPAIGN_REQUIRED", "CampaignMeasurement", "campaign_measurement",
-           "is_campaign_file"]
+__all__ = ["CAMPAIGN_REQUIRED", "CampaignMeasurement", "MeasuredCurve", "campaign_curves",
+           "campaign_measurement", "is_campaign_file"]

@@ -160,9 +160,14 @@ def test_comment_lines_anywhere_are_skipped(tmp_path):
 
 
 @pytest.mark.parametrize("lines, match", [
-    ([HEADER.replace("rail", "rails"), ROW.format(band=100, rate=3.0)], r"line 1: the columns"),
+    ([HEADER.replace("rail", "rails"), ROW.format(band=100, rate=3.0)],
+     r"line 1: .*columns.*missing rail"),
+    ([HEADER.replace("curve_id", "curve"), ROW.format(band=100, rate=3.0)],
+     r"line 2: the columns .*missing curve_id"),
     ([HEADER, ROW.format(band=100, rate="x")], r"line 2: decay_rate_db_per_m must be a number"),
-    ([HEADER, ROW.format(band=100, rate=-1)], r"line 2: .*decay_rate_db_per_m >= 0"),
+    ([HEADER, ROW.format(band=100, rate=-1)], r"line 2: .*decay_rate_db_per_m must be > 0"),
+    ([HEADER, ROW.format(band=100, rate=0)], r"line 2: .*decay_rate_db_per_m must be > 0"),
+    ([HEADER, ROW.format(band=100, rate=3).replace("B5,", "B7,")], r"line 2: section"),
     ([HEADER, ROW.format(band=100, rate="nan")], r"line 2: decay_rate_db_per_m must be finite"),
     ([HEADER, ROW.format(band=100, rate=3).replace("vertical", "axial")], r"line 2: direction"),
     ([HEADER, ROW.format(band=100, rate=3).replace("2013-01-29", "2014-01-29")], r"line 2: date"),

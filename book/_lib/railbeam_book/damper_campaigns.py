@@ -15,8 +15,6 @@ campaign -- the yardstick any damper effect or ageing drift must beat.
 
 from __future__ import annotations
 
-import csv
-import io
 import itertools
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -25,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from railbeam._data import data_file
-from railbeam._validate import MAX_FILE_BYTES
+from railbeam.track.campaigns import CAMPAIGN_REQUIRED, campaign_curves
 from railbeam.track.measurements import csv_number
 
 #: The campaigns of the trial by month (the dates of one campaign span up to three days).
@@ -38,20 +36,6 @@ REFERENCE_SECTION = "B5"
 CAMPAIGN_COLUMNS = ("section", "damper", "date", "rail", "direction", "band_hz",
                     "decay_rate_db_per_m", "air_temperature_c", "measured_by", "curve_id")
 CAMPAIGN_FILE = "niederwangen_tdr_campaigns.csv"
-
-_ALLOWED = {"section": tuple(SECTION_DAMPER), "rail": ("left", "right"),
-            "direction": ("vertical", "lateral")}
-
-
-@dataclass
-class _Group:
-    """The rows of one curve while the file is read."""
-
-    rec: dict[str, str]
-    campaign: str
-    temperature: float
-    line: int
-    bands: dict[float, float]
 
 
 @dataclass(frozen=True)
@@ -85,6 +69,12 @@ class CampaignCurve:
 def load_campaigns(path: str | Path | None = None) -> list[CampaignCurve]:
     """Read the decay rates of every campaign of the Niederwangen trial.
 
+    The file is read by the library's reader of campaign files
+    (:func:`railbeam.track.campaigns.campaign_curves`); this adds what the trial's file has
+    beyond the format: its columns :data:`CAMPAIGN_COLUMNS`, its five sections and four
+    campaigns, the damper, air temperature and curve number of each curve, and one curve per
+    section, campaign, rail and direction.
+
     Args:
         path: a file of the format of ``data/niederwangen_tdr_campaigns.csv`` (comma separated,
             header :data:`CAMPAIGN_COLUMNS`; lines starting with ``#`` are comments); default:
@@ -96,64 +86,38 @@ def load_campaigns(path: str | Path | None = None) -> list[CampaignCurve]:
 
     Raises:
         OSError: the file cannot be read.
-        ValueError: the file is longer than :data:`railbeam._validate.MAX_FILE_BYTES`, has other
-            columns, an unknown section, rail or direction, a date outside the four campaigns, a
-            value that is not a finite number, a negative decay rate, a band given twice in a
-            curve, or two curves of one section, campaign, rail and direction; the message names
-            the file and the line.
+        ValueError: the file is longer than :data:`railbeam._validate.MAX_FILE_BYTES`, lacks a
+            column of :data:`CAMPAIGN_COLUMNS`, has an unknown section, rail or direction, a
+            date outside the four campaigns, a value that is not a finite number, a band or
+            decay rate <= 0, a band given twice in a curve, or two curves of one section,
+            campaign, rail and direction; the message names the file and the line.
     """
     p = Path(path) if path is not None else data_file(CAMPAIGN_FILE)
-    if p.stat().st_size > MAX_FILE_BYTES:
-        raise ValueError(f"{p}: longer than {MAX_FILE_BYTES} bytes, not a campaign file")
-    text = p.read_text(encoding="utf-8-sig")
-    numbered = [(i, ln) for i, ln in enumerate(text.splitlines(), start=1)
-                if ln.strip() and not ln.lstrip().startswith("#")]
-    if not numbered:
-        raise ValueError(f"{p}: no header line")
-    reader = csv.reader(io.StringIO("\n".join(ln for _, ln in numbered)))
-    rows = list(reader)
-    header = tuple(c.strip() for c in rows[0])
-    if header != CAMPAIGN_COLUMNS:
-        raise ValueError(f"{p}, line {numbered[0][0]}: the columns must be "
-                         f"{','.join(CAMPAIGN_COLUMNS)}, got {','.join(header)}")
-    groups: dict[tuple[str, str, str, str], _Group] = {}
-    for (line, _), row in zip(numbered[1:], rows[1:], strict=True):
-        if len(row) != len(CAMPAIGN_COLUMNS):
-            raise ValueError(f"{p}, line {line}: {len(CAMPAIGN_COLUMNS)} values expected, got "
-                             f"{len(row)}")
-        rec = dict(zip(CAMPAIGN_COLUMNS, (c.strip() for c in row), strict=True))
-        for key, allowed in _ALLOWED.items():
-            if rec[key] not in allowed:
-                raise ValueError(f"{p}, line {line}: {key} must be one of {allowed}, got "
-                                 f"{rec[key]!r}")
-        campaign = rec["date"][:7]
-        if campaign not in CAMPAIGNS or len(rec["date"]) != 10:
-            raise ValueError(f"{p}, line {line}: date must be YYYY-MM-DD in one of the campaigns "
-                             f"{CAMPAIGNS}, got {rec['date']!r}")
-        band = csv_number(rec["band_hz"], "band_hz", f"{p}, line {line}")
-        rate = csv_number(rec["decay_rate_db_per_m"], "decay_rate_db_per_m", f"{p}, line {line}")
-        temp = csv_number(rec["air_temperature_c"], "air_temperature_c", f"{p}, line {line}")
-        if band <= 0 or rate < 0:
-            raise ValueError(f"{p}, line {line}: band_hz must be > 0 and decay_rate_db_per_m "
-                             f">= 0, got {band:g} and {rate:g}")
-        curve = (rec["section"], rec["date"], rec["rail"], rec["direction"])
-        g = groups.setdefault(curve, _Group(rec, campaign, temp, line, {}))
-        if band in g.bands:
-            raise ValueError(f"{p}, line {line}: band {band:g} Hz given twice for {curve}")
-        g.bands[band] = rate
     curves: list[CampaignCurve] = []
     seen: dict[tuple[str, str, str, str], int] = {}
-    for (section, date, rail, direction), g in groups.items():
-        slot = (section, g.campaign, rail, direction)
+    for c in campaign_curves(p):
+        where = f"{p}, line {c.line}"
+        missing = [k for k in CAMPAIGN_COLUMNS if k not in c.columns and k not in
+                   CAMPAIGN_REQUIRED]
+        if missing:
+            raise ValueError(f"{where}: the columns must be {','.join(CAMPAIGN_COLUMNS)}; "
+                             f"missing {','.join(missing)}")
+        if c.section not in SECTION_DAMPER:
+            raise ValueError(f"{where}: section must be one of {tuple(SECTION_DAMPER)}, got "
+                             f"{c.section!r}")
+        if c.campaign not in CAMPAIGNS:
+            raise ValueError(f"{where}: date must be YYYY-MM-DD in one of the campaigns "
+                             f"{CAMPAIGNS}, got {c.date!r}")
+        temp = csv_number(c.columns["air_temperature_c"], "air_temperature_c", where)
+        slot = (c.section, c.campaign, c.rail, c.direction)
         if slot in seen:
-            raise ValueError(f"{p}, line {g.line}: a second curve for section {section}, "
-                             f"campaign {g.campaign}, {rail} rail, {direction} (first at line "
+            raise ValueError(f"{where}: a second curve for section {c.section}, campaign "
+                             f"{c.campaign}, {c.rail} rail, {c.direction} (first at line "
                              f"{seen[slot]})")
-        seen[slot] = g.line
-        f = np.array(sorted(g.bands))
-        curves.append(CampaignCurve(section, g.rec["damper"], g.campaign, date, rail, direction,
-                                    f, np.array([g.bands[b] for b in f]), g.temperature,
-                                    g.rec["curve_id"]))
+        seen[slot] = c.line
+        curves.append(CampaignCurve(c.section, c.columns["damper"], c.campaign, c.date, c.rail,
+                                    c.direction, c.band_hz, c.decay_rate_db_per_m, temp,
+                                    c.columns["curve_id"]))
     return curves
 
 
