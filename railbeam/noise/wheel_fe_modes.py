@@ -280,11 +280,16 @@ class FEWheel:
         """The mode table (the cache by default, read once)."""
         return read_modes() if self.modes is None else self.modes
 
-    def _modal_terms(self, freq_hz: np.ndarray) -> tuple[WheelModes, np.ndarray]:
-        """The wheel's modes as :class:`WheelModes` and their factors (nf, n_modes), eq. (M1)."""
+    @staticmethod
+    def _frequencies(freq_hz: np.ndarray) -> np.ndarray:
         f = np.asarray(freq_hz, dtype=float)
         if f.ndim != 1 or np.any(~np.isfinite(f)) or np.any(f <= 0):
             raise ValueError("freq_hz must be a 1-D array of finite frequencies > 0")
+        return f
+
+    def _modal_terms(self, freq_hz: np.ndarray) -> tuple[WheelModes, np.ndarray]:
+        """The wheel's modes as :class:`WheelModes` and their factors (nf, n_modes), eq. (M1)."""
+        f = self._frequencies(freq_hz)
         wm = self.wheel_modes()
         return wm, wm.modal_factors(f)
 
@@ -295,8 +300,7 @@ class FEWheel:
         :mod:`railbeam.noise.wheel_modes`, hysteretic damping, loss factor eta = 2 zeta) of
         :meth:`wheel_modes`, the rigid-body line included when ``rigid_body``.
         """
-        self._modal_terms(freq_hz)  # the frequency check, with this method's message
-        return self.wheel_modes().receptance_matrix(np.asarray(freq_hz, dtype=float))
+        return self.wheel_modes().receptance_matrix(self._frequencies(freq_hz))
 
     def receptance(self, freq_hz: np.ndarray) -> np.ndarray:
         """The radial point receptance at the contact [m/N] (the chain's alpha_w), (nf,)."""
