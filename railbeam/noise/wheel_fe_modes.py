@@ -11,10 +11,17 @@ and rim sides) and radially facing surfaces (tread, rim underside, hub) [1/kg] a
 ``data/wheel_fe_920_modes.csv`` holds the default wheel's table (``python -m
 railbeam.noise.wheel_fe_modes`` regenerates it; a test compares it with a fresh solve).
 
-Modal damping (an ASSUMPTION with a source): the damping ratios of a solid wheel as used for the
-TWINS-type wheel model in Thompson (2009) "Railway Noise and Vibration", ch. 5: zeta = 1e-3 for
-n = 0, 1e-2 for n = 1 (modes coupled to the axle's bending) and 1e-4 for n >= 2 (recalled from
-the book, not verified offline; pass ``damping=`` to change them).
+Modal damping (an ASSUMPTION, not sourced): zeta = 1e-3 for n = 0, 1e-2 for n = 1 (modes
+coupled to the axle's bending) and 1e-4 for n >= 2, the values recalled from the TWINS-type wheel
+model of Thompson (2009) "Railway Noise and Vibration", ch. 5, NOT verified: a search of the
+public pages, documentation, code and issue corpora (Dec 2026; "railway wheel modal damping
+ratio", "TWINS wheel damping loss factor", "wheel squeal modal damping", ...) found no readable
+text stating railway-wheel modal damping values. Where they are likely published (titles found,
+numbers not readable): Wu & Thompson (2001), ISVR Technical Memorandum 859 (a "simplified modal
+wheel model"); Strasberg, Perfect & Elliott (1978), "Properties of railway wheels", Canadian
+Acoustics 6(2) 28-40 (laboratory data on four wheels). The receptances use them as hysteretic
+loss factors eta = 2 zeta (:mod:`railbeam.noise.wheel_modes`, eq. M1); pass ``damping=`` to
+change them.
 
 :class:`FEWheel` has the interface of :class:`railbeam.noise.wheel.ModalWheel` that
 :class:`railbeam.noise.Contact` uses (``receptance``, ``sound_power``, ``mass_kg``) plus
@@ -56,7 +63,11 @@ CSV_COLUMNS = ("n", "family", "nodal_circles", "frequency_hz", "damping_ratio",
 
 
 def twins_damping(n: np.ndarray, family: list[str] | None = None) -> np.ndarray:
-    """Modal damping ratios: 1e-3 (n = 0), 1e-2 (n = 1), 1e-4 (n >= 2) (see the module)."""
+    """Modal damping ratios: 1e-3 (n = 0), 1e-2 (n = 1), 1e-4 (n >= 2).
+
+    An ASSUMPTION: recalled from Thompson (2009), ch. 5, not verified; no citable source of
+    railway-wheel modal damping values was found (the module docstring lists the search).
+    """
     n = np.asarray(n)
     return np.where(n == 0, 1e-3, np.where(n == 1, 1e-2, 1e-4))
 
@@ -266,35 +277,37 @@ class FEWheel:
         """The mode table (the cache by default, read once)."""
         return read_modes() if self.modes is None else self.modes
 
-    def _modal_terms(self, freq_hz: np.ndarray) -> tuple[FEModeTable, np.ndarray]:
-        t = self.table
+    @staticmethod
+    def _frequencies(freq_hz: np.ndarray) -> np.ndarray:
         f = np.asarray(freq_hz, dtype=float)
         if f.ndim != 1 or np.any(~np.isfinite(f)) or np.any(f <= 0):
             raise ValueError("freq_hz must be a 1-D array of finite frequencies > 0")
-        w = 2 * np.pi * f[:, None]
-        wk = 2 * np.pi * t.freq_hz[None, :]
-        return t, 1.0 / (wk**2 - w**2 + 2j * t.damping_ratio * w * wk)
+        return f
+
+    def _modal_terms(self, freq_hz: np.ndarray) -> tuple[WheelModes, np.ndarray]:
+        """The wheel's modes as :class:`WheelModes` and their factors (nf, n_modes), eq. (M1)."""
+        f = self._frequencies(freq_hz)
+        wm = self.wheel_modes()
+        return wm, wm.modal_factors(f)
 
     def receptance_matrix(self, freq_hz: np.ndarray) -> np.ndarray:
-        """The 2 x 2 contact receptance (nf, 2, 2) [m/N]: [[rr, rz], [zr, zz]] (module signs)."""
-        t, d = self._modal_terms(freq_hz)
-        phi = np.stack([t.phi_radial, t.phi_axial])  # (2, nm)
-        h = np.einsum("im,jm,fm->fij", phi, phi, d)
-        if self.rigid_body:
-            rigid = -1.0 / (self.mass_kg * (2 * np.pi * np.asarray(freq_hz, float)) ** 2)
-            h[:, 0, 0] += rigid
-            h[:, 1, 1] += rigid
-        return np.asarray(h)
+        """The 2 x 2 contact receptance (nf, 2, 2) [m/N]: [[rr, rz], [zr, zz]] (module signs).
+
+        The one modal sum of the chain: :meth:`WheelModes.receptance_matrix` (eq. M1 of
+        :mod:`railbeam.noise.wheel_modes`, hysteretic damping, loss factor eta = 2 zeta) of
+        :meth:`wheel_modes`, the rigid-body line included when ``rigid_body``.
+        """
+        return self.wheel_modes().receptance_matrix(self._frequencies(freq_hz))
 
     def receptance(self, freq_hz: np.ndarray) -> np.ndarray:
         """The radial point receptance at the contact [m/N] (the chain's alpha_w), (nf,)."""
         return np.asarray(self.receptance_matrix(freq_hz)[:, 0, 0])
 
     def modal_receptances(self, freq_hz: np.ndarray) -> np.ndarray:
-        """Each order's radial receptance at the contact (nf, n_max + 1) [m/N]."""
-        t, d = self._modal_terms(freq_hz)
-        out = np.zeros((d.shape[0], int(t.n.max()) + 1), dtype=complex)
-        np.add.at(out.T, t.n, (t.phi_radial**2 * d).T)
+        """Each order's radial receptance at the contact (nf, n_max + 1) [m/N] (eq. M1's terms)."""
+        wm, d = self._modal_terms(freq_hz)
+        out = np.zeros((d.shape[0], int(self.table.n.max()) + 1), dtype=complex)
+        np.add.at(out.T, wm.n, (wm.shapes()[:, 0] ** 2 * d).T)
         return out
 
     def sound_power(self, freq_hz: np.ndarray, force: np.ndarray, modal: bool = True
