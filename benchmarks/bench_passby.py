@@ -60,12 +60,13 @@ def looped(model, powers, ax, dt_s: float = 0.02, half_window_m: float = 40.0,  
                         beta = model._decay[rail][src.decay][:, None]
                         dens = beta / 2 * np.exp(-beta * np.abs(xs))
                         wgt = step_m
-                    kern = point_transfer(pts, mic, src.directivity, k)
-                    if model.ground.image_factor > 0 and not src.baffled:
+                    direct, image = src.radiation(model.ground.image_factor > 0)
+                    kern = point_transfer(pts, mic, direct, k)
+                    if image:
                         img = pts.copy()
                         img[:, 2] = -2 * model.ground.depth_m - src.height_m
 
-                        def d_img(n, kk, _d=src.directivity):  # type: ignore[no-untyped-def]
+                        def d_img(n, kk, _d=direct):  # type: ignore[no-untyped-def]
                             return _d(n * np.array([1.0, 1.0, -1.0]), kk)
                         kern = kern + point_transfer(img, mic, d_img, k)
                     p2[:, it] += (kern * dens).sum(axis=-1) * wgt

@@ -16,20 +16,28 @@ to the microphone, with the directivity D normalised over the whole sphere, int 
 (a baffled source has D = 0 below its baffle). The defaults (:func:`default_sources`; every one an
 ASSUMPTION, stated in its function):
 
-* rail vertical: a line of dipoles with the 2D pattern of a transversely oscillating cylinder in
-  the cross-section, D = 2 cos^2 phi (phi from the vertical in the y-z plane); rail lateral:
-  D = 2 sin^2 phi (:func:`rail_vertical_directivity`, :func:`rail_lateral_directivity`) --
-  until the rail's BEM solution supplies its own;
+* rail vertical and lateral: the 2D far-field pattern of the rail's cross-section from its
+  BEM solution (60E1; :func:`railbeam.noise.passby_directivity.rail_bem_directivity`, the
+  cache ``data/rail_directivity_60e1.csv``), D(n) = c D2(phi(n)) with phi the direction's
+  angle from the vertical in the y-z plane; over a reflecting ballast the BEM's pattern above
+  the rigid plane at the rail foot, which holds the rail's coherent image, so no image source
+  is added for it (``SourceType.reflecting_directivity``); ``rail_directivity="cylinder"``
+  keeps the transversely oscillating cylinder's D = 2 cos^2 phi (vertical), 2 sin^2 phi
+  (lateral) (:func:`rail_vertical_directivity`, :func:`rail_lateral_directivity`) with the
+  ballast's image in energy;
 * sleepers: the baffled circular piston of the chain's eq. N10 (same radius), normalised per
   band (:func:`baffled_piston_directivity`), on the ballast, no image;
 * wheel: monopole for the radial mode family (the chain's modal wheel has only radial modes),
   a dipole along the axle for the axial family (TWINS' approximation: monopole for radial,
   dipole for axial motion; Thompson & Jones 2000, as cited by Cheng et al. 2025,
-  doi:10.1177/09544097251343733).
+  doi:10.1177/09544097251343733) -- or, given tables per family, a tabulated
+  axisymmetric pattern about the axle
+  (:func:`railbeam.noise.passby_directivity.tabulated_axisymmetric_directivity`).
 
 Ground: the ballast surface at z = -``depth_m``, either ``"reflecting"`` (an image source for every
 source above it, added in energy: one-third octave bands average the interference; the image
-radiates the mirror image of the source's pattern) or ``"absorbing"`` (no image). The microphone
+radiates the mirror image of the source's pattern; a source with a ``reflecting_directivity``
+radiates that instead and gets no image) or ``"absorbing"`` (no image). The microphone
 adds ``boundary_gain_db`` (+6 dB for the trial's boundary microphone on its board).
 
 The exposure of a source of power W moving at speed v over the interval [t0, t1] is exact in
@@ -120,8 +128,11 @@ class SourceType:
     kind : "line" (along the contact's rail, decaying both sides of the wheel) or "point"
     height_m : above the rail head [m] (negative: below)
     decay : "vertical" or "lateral" (which decay rate spreads a line source), None for points
-    directivity : :data:`Directivity`
+    directivity : :data:`Directivity` (in free field, or above an absorbing ground)
     baffled : on the ground plane (no image source)
+    reflecting_directivity : the pattern over a reflecting ground when it already holds the
+        ground's coherent image (the rail's BEM with its plane): used instead of
+        ``directivity`` there, and no image source is added; None: ``directivity`` + image
     """
 
     kind: str
@@ -129,6 +140,7 @@ class SourceType:
     directivity: Directivity
     decay: str | None = None
     baffled: bool = False
+    reflecting_directivity: Directivity | None = None
 
     def __post_init__(self) -> None:
         """Check the kind and the decay of a line source."""
@@ -138,10 +150,22 @@ class SourceType:
             raise ValueError(f"a line source needs decay 'vertical' or 'lateral', got "
                              f"{self.decay!r}")
 
+    def radiation(self, reflecting: bool) -> tuple[Directivity, bool]:
+        """(the directivity, whether an image source is added) over a reflecting ground or not."""
+        if reflecting and self.reflecting_directivity is not None:
+            return self.reflecting_directivity, False
+        return self.directivity, reflecting and not self.baffled
+
+
+RAIL_DIRECTIVITIES = ("bem", "bem_free", "cylinder")
+WHEEL_SOURCES = ("wheel", "wheel_radial", "wheel_axial")
+
 
 def default_sources(rail_depth_m: float = 0.086, sleeper_depth_m: float = 0.18,
-                    wheel_radius_m: float = 0.46, sleeper_area_m2: float = 0.39
-                    ) -> dict[str, SourceType]:
+                    wheel_radius_m: float = 0.46, sleeper_area_m2: float = 0.39,
+                    rail_directivity: str = "bem",
+                    wheel_tables: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]]
+                    | None = None) -> dict[str, SourceType]:
     """The default source types, named as the chain's components (+ the wheel's mode families).
 
     Args:
@@ -150,18 +174,48 @@ def default_sources(rail_depth_m: float = 0.086, sleeper_depth_m: float = 0.18,
         wheel_radius_m: the wheel centre above the rail head.
         sleeper_area_m2: radiating area per rail seat (the chain's Radiators default), giving
             the piston radius sqrt(S / pi).
+        rail_directivity: one of :data:`RAIL_DIRECTIVITIES`: "bem" (default; the 60E1 BEM
+            pattern, free field over an absorbing ballast, the pattern above the rigid plane
+            at the foot -- its image included, no image source added -- over a reflecting
+            one), "bem_free" (the free-field BEM pattern, the ballast's image added in energy)
+            or "cylinder" (2 cos^2 phi, 2 sin^2 phi, the ballast's image in energy).
+        wheel_tables: optional {source type in :data:`WHEEL_SOURCES`: (theta_rad (nt,),
+            band_hz (nb,), D (nb, nt))} patterns about the axle
+            (:func:`~railbeam.noise.passby_directivity.wheel_directivity_tables`); the types
+            not given keep the monopole (radial, all) and the axial dipole.
     """
+    from railbeam.noise.passby_directivity import (
+        rail_bem_directivity,
+        tabulated_axisymmetric_directivity,
+    )
+
+    if rail_directivity not in RAIL_DIRECTIVITIES:
+        raise ValueError(f"rail_directivity must be one of {RAIL_DIRECTIVITIES}, got "
+                         f"{rail_directivity!r}")
     a_s = float(np.sqrt(sleeper_area_m2 / np.pi))
-    return {"rail_vertical": SourceType("line", -rail_depth_m, rail_vertical_directivity,
-                                        "vertical"),
-            "rail_lateral": SourceType("line", -rail_depth_m, rail_lateral_directivity,
-                                       "lateral"),
-            "sleeper": SourceType("line", -sleeper_depth_m, baffled_piston_directivity(a_s),
-                                  "vertical", baffled=True),
-            "wheel": SourceType("point", wheel_radius_m, monopole_directivity),
-            "wheel_radial": SourceType("point", wheel_radius_m, monopole_directivity),
-            "wheel_axial": SourceType("point", wheel_radius_m,
-                                      dipole_directivity((0.0, 1.0, 0.0)))}
+    rail = {}
+    for m, old in (("vertical", rail_vertical_directivity),
+                   ("lateral", rail_lateral_directivity)):
+        if rail_directivity == "cylinder":
+            rail[m] = SourceType("line", -rail_depth_m, old, m)
+        else:
+            refl = rail_bem_directivity(m, "reflecting") if rail_directivity == "bem" else None
+            rail[m] = SourceType("line", -rail_depth_m, rail_bem_directivity(m, "none"), m,
+                                 reflecting_directivity=refl)
+    out = {"rail_vertical": rail["vertical"], "rail_lateral": rail["lateral"],
+           "sleeper": SourceType("line", -sleeper_depth_m, baffled_piston_directivity(a_s),
+                                 "vertical", baffled=True),
+           "wheel": SourceType("point", wheel_radius_m, monopole_directivity),
+           "wheel_radial": SourceType("point", wheel_radius_m, monopole_directivity),
+           "wheel_axial": SourceType("point", wheel_radius_m,
+                                     dipole_directivity((0.0, 1.0, 0.0)))}
+    for name, tab in (wheel_tables or {}).items():
+        if name not in WHEEL_SOURCES:
+            raise ValueError(f"wheel_tables: unknown source type {name!r} (have "
+                             f"{list(WHEEL_SOURCES)})")
+        out[name] = SourceType("point", wheel_radius_m,
+                               tabulated_axisymmetric_directivity(*tab))
+    return out
 
 
 @dataclass(frozen=True)
@@ -316,16 +370,17 @@ class PassbyModel:
         mic = np.array([0.0, self.microphone.distance_m, self.microphone.height_m])
         pts = np.stack([self.x_m, np.full_like(self.x_m, y),
                         np.full_like(self.x_m, src.height_m)], axis=-1)
-        kern = np.broadcast_to(point_transfer(pts, mic, src.directivity, k),
-                               (k.size, self.x_m.size)).copy()
         q = self.ground.image_factor
-        if q > 0 and not src.baffled:
+        direct, image = src.radiation(q > 0)
+        kern = np.broadcast_to(point_transfer(pts, mic, direct, k),
+                               (k.size, self.x_m.size)).copy()
+        if image:
             img = pts.copy()
             img[:, 2] = -2 * self.ground.depth_m - src.height_m
             mirror = np.array([1.0, 1.0, -1.0])
 
             def d_img(n: np.ndarray, kk: np.ndarray) -> np.ndarray:
-                return src.directivity(n * mirror, kk)
+                return direct(n * mirror, kk)
             kern += q * point_transfer(img, mic, d_img, k)
         return np.asarray(kern * 10 ** (self.microphone.boundary_gain_db / 10))
 

@@ -34,13 +34,14 @@ def b5() -> TrackNoiseResponse:
 def _quad_transfer(model, name: str, y: float, k: float) -> float:  # type: ignore[no-untyped-def]
     src = model.sources[name]
     mic = np.array([0.0, model.microphone.distance_m, model.microphone.height_m])
+    direct, image = src.radiation(model.ground.image_factor > 0)
 
     def f(x: float, z: float, mirror: bool) -> float:
         def d(n, kk):  # type: ignore[no-untyped-def]
-            return src.directivity(n * np.array([1.0, 1.0, -1.0]) if mirror else n, kk)
+            return direct(n * np.array([1.0, 1.0, -1.0]) if mirror else n, kk)
         return float(point_transfer(np.array([x, y, z]), mic, d, np.array([k]))[0])
     total = quad(f, -np.inf, np.inf, args=(src.height_m, False), limit=400)[0]
-    if model.ground.image_factor > 0 and not src.baffled:
+    if image:
         z_i = -2 * model.ground.depth_m - src.height_m
         total += quad(f, -np.inf, np.inf, args=(z_i, True), limit=400)[0]
     return total * 10 ** (model.microphone.boundary_gain_db / 10)
