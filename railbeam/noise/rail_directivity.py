@@ -234,7 +234,7 @@ def band_patterns(outline: Any, band_hz: npt.ArrayLike, ground: Ground = "none",
     offs = (np.arange(points_per_band) - (points_per_band - 1) / 2) / points_per_band
     f = (fc[:, None] * 10 ** (offs[None, :] / 10)).ravel()
     ff = rail_far_field(outline, f, ground, np.arange(n_phi) * 2 * np.pi / n_phi)
-    out = {}
+    out: dict[str, np.ndarray] = {}
     for m in MOTIONS:
         w = ff.power_far_w_per_m[m].reshape(fc.size, points_per_band, 1)
         d = ff.pattern[m].reshape(fc.size, points_per_band, -1)

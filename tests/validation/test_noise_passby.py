@@ -29,6 +29,7 @@ from railbeam.noise.passby import (
     rail_lateral_directivity,
     rail_vertical_directivity,
 )
+from railbeam.noise.passby_directivity import rail_bem_directivity
 from railbeam.noise.radiation import C_AIR, RHO_AIR
 
 RC = RHO_AIR * C_AIR
@@ -122,13 +123,46 @@ def test_far_field_sphere_integral_is_the_power(name: str) -> None:
     np.testing.assert_allclose(_sphere_power(d, k, n_theta=96, n_phi=96), 1.0, rtol=2e-3)
 
 
-@pytest.mark.parametrize("directivity", [rail_vertical_directivity, rail_lateral_directivity])
+#: the BEM rail patterns: both motions, free and above the plane at the foot
+BEM = {(m, g): rail_bem_directivity(m, g) for m in ("vertical", "lateral")
+       for g in ("none", "reflecting")}
+#: wavenumbers of 63 Hz (below the table: held), 1 kHz, 2.9 kHz (between bands), 6 kHz (held)
+K_BEM = 2 * np.pi * np.array([63.0, 1000.0, 2900.0, 6000.0]) / C_AIR
+
+
+@pytest.mark.parametrize("key", list(BEM))
+def test_bem_rail_directivity_sphere_integral_is_4pi(key: tuple[str, str]) -> None:
+    """int D3 dOmega = 4 pi for D3(n) = c D2(phi(n)) (c = 1 free, 2 above the plane), at band
+    centres, between bands and beyond the table."""
+    np.testing.assert_allclose(_sphere_power(BEM[key], K_BEM, n_theta=256, n_phi=288), 1.0,
+                               rtol=2e-3)
+
+
+def test_bem_rail_directivity_is_the_tabulated_2d_pattern() -> None:
+    """In the cross-section D3 = c D2 at the table's angles and band centres (the 5 deg samples,
+    symmetric in y), 0 below the plane; along the track (n = x) it is the pattern's vertical
+    value."""
+    from railbeam.noise.rail_directivity import load_table
+
+    t = load_table()
+    phi = t.phi_rad
+    n = np.stack([np.zeros_like(phi), np.sin(phi), np.cos(phi)], axis=-1)
+    k = 2 * np.pi * t.band_hz[[3, 12]] / C_AIR
+    for (m, g), d in BEM.items():
+        c = 2.0 if g == "reflecting" else 1.0
+        np.testing.assert_allclose(d(n, k), c * t.d[(g, m)][[3, 12]], rtol=2e-3, atol=1e-9)
+    assert np.all(BEM[("vertical", "reflecting")](n, k)[:, 19:54] == 0.0)
+
+
+@pytest.mark.parametrize("directivity", [rail_vertical_directivity, rail_lateral_directivity,
+                                         *BEM.values()])
 def test_cylinder_flux_of_an_infinite_line_is_its_power_per_metre(directivity) -> None:
     """Power per metre through a cylinder of radius R around an infinite line of elements of
     W' = 1 W/m: int dphi R int dx (p^2 / rho c)(R / r) = 1 (the intensity of each element is
-    radial from it; R / r its component normal to the cylinder)."""
+    radial from it; R / r its component normal to the cylinder) -- the cos^2 / sin^2 patterns and
+    the BEM's (above the plane: all of it through the upper half), at 1 kHz."""
     radius = 3.0
-    k = np.array([1.0])
+    k = np.array([2 * np.pi * 1000.0 / C_AIR])
     x = np.sinh(np.linspace(-12, 12, 4001))  # dense near 0, out to ~8e4 m
     phi = (np.arange(180) + 0.5) * 2 * np.pi / 180
     rec = np.stack([np.zeros_like(phi), radius * np.sin(phi), radius * np.cos(phi)], axis=-1)
@@ -180,6 +214,19 @@ def test_default_sources_and_bad_input() -> None:
     s = default_sources()
     assert {"rail_vertical", "rail_lateral", "sleeper", "wheel"} <= set(s)
     assert s["sleeper"].baffled and s["rail_vertical"].decay == "vertical"
+    # the BEM rail over a reflecting ground: its own pattern, no image; over an absorbing one
+    # the free-field pattern; the cylinder option: cos^2 + the ballast's image
+    assert s["rail_vertical"].radiation(True)[1] is False
+    assert s["rail_vertical"].radiation(True)[0] is s["rail_vertical"].reflecting_directivity
+    assert s["rail_lateral"].radiation(False) == (s["rail_lateral"].directivity, False)
+    old = default_sources(rail_directivity="cylinder")
+    assert old["rail_vertical"].radiation(True) == (rail_vertical_directivity, True)
+    assert default_sources(rail_directivity="bem_free")["rail_lateral"].radiation(True)[1]
+    with pytest.raises(ValueError, match="rail_directivity"):
+        default_sources(rail_directivity="dipole")
+    with pytest.raises(ValueError, match="wheel_tables"):
+        default_sources(wheel_tables={"tyre": (np.array([0.0, np.pi]), np.array([1e3]),
+                                               np.ones((1, 2)))})
     with pytest.raises(ValueError, match="ground kind"):
         Ground("soft")
     with pytest.raises(ValueError, match="decay_db_per_m"):
@@ -202,3 +249,19 @@ def test_iso3095_microphone() -> None:
     """7.5 m from the track centre is 7.5 - s/2 from the near rail, free field."""
     m = Microphone.from_track_centre(7.5, 1.2, rail_spacing_m=1.507)
     assert (m.distance_m, m.height_m, m.boundary_gain_db) == (pytest.approx(6.7465), 1.2, 0.0)
+
+
+def test_bem_rail_over_reflecting_ground_has_no_image() -> None:
+    """Over a reflecting ballast the BEM rail's transfer is its plane pattern from the source
+    alone (point_transfer, no image term); over an absorbing one its free-field pattern."""
+    src = {"rv": default_sources()["rail_vertical"]}
+    dec = {"vertical": np.ones(1), "lateral": np.ones(1)}
+    mic = Microphone(2.33, 0.7)
+    k = 2 * np.pi * np.array([1000.0]) / C_AIR
+    for ground, key in (("reflecting", ("vertical", "reflecting")),
+                        ("absorbing", ("vertical", "none"))):
+        m = PassbyModel(np.array([1000.0]), dec, mic, Ground(ground), sources=src,
+                        half_length_m=20.0, step_m=0.5)
+        pts = np.stack([m.x_m, np.zeros_like(m.x_m), np.full_like(m.x_m, -0.086)], axis=-1)
+        ref = point_transfer(pts, np.array([0.0, 2.33, 0.7]), BEM[key], k)
+        np.testing.assert_allclose(m._kernel(src["rv"], "near"), ref, rtol=1e-12)
