@@ -49,8 +49,16 @@ def test_absorbing_ballast_is_quieter_than_reflecting() -> None:
     for v in nm.MIC_VARIANTS:
         r = t[(t.variant == v) & (t.ballast == "reflecting")].iloc[0]
         a = t[(t.variant == v) & (t.ballast == "absorbing")].iloc[0]
-        # losing the ground image: between 0 and 3 dB (a coherent image would give up to 6)
-        assert 0 < float(r["IC error"]) - float(a["IC error"]) <= 3.01
+        # the rail's BEM pattern over the reflecting ballast holds its coherent image in the
+        # plane at its foot (a vertically moving rail is a line monopole there, a dipole with
+        # a null near the microphone's direction in free field): no 3 dB bound on the total
+        assert 0 < float(r["IC error"]) - float(a["IC error"])
+        lr, la = nm.levels(v, "reflecting")[nm.REFERENCE], nm.levels(v, "absorbing")[nm.REFERENCE]
+        # the wheel's image is added in energy: losing it costs between 0 and 3 dB per band
+        d = (lr.leq_db["wheel"] - la.leq_db["wheel"])[np.isfinite(lr.leq_db["wheel"])]
+        assert d.size and np.all(d > 0) and np.all(d <= 3.011)
+        # the sleepers are baffled: no image either way
+        np.testing.assert_allclose(lr.leq_db["sleeper"], la.leq_db["sleeper"], atol=1e-9)
 
 
 def test_verdict_reads_its_numbers() -> None:
