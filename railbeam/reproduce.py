@@ -299,7 +299,8 @@ def rolling_noise_summary() -> dict[str, Any]:
                                "per axle minus 3 dB per wheel), the same at every section",
         "microphone": "as model, heard at each section's boundary microphone (every wheel of "
                       "the train where the axle detection saw it, near and far rail as decaying "
-                      "line sources, sleepers, reflecting ballast, +6 dB board; "
+                      "line sources with the 60E1 BEM directivity, sleepers, reflecting "
+                      "ballast, +6 dB board; "
                       "railbeam.noise.passby_trial), Leq over the 'full' interval"}
     out["note"] = ("B5 minus damper section, same pass-by, 'full' interval, positive = quieter "
                    "with the damper; each section at its own speed (B3/B4: mean of B2 and B5); "

@@ -10,7 +10,8 @@ Modules: :mod:`~railbeam.noise.excitation` (roughness, contact filter, eqs. N1-N
 :mod:`~railbeam.noise.bem2d` (a 2D boundary-element solver of the exterior Helmholtz problem,
 eqs. B1-B2) and :mod:`~railbeam.noise.rail_radiation` (the rail's sigma_v, sigma_l and radiated
 power per metre from its outline, free and above a reflecting plane, eqs. R1-R3;
-``Radiators(rail_model="bem")`` uses them),
+``Radiators(rail_model="bem")`` uses them), :mod:`~railbeam.noise.rail_directivity` (its
+far-field pattern in the cross-section from the BEM solution, eqs. D1-D3, the 60E1 cache),
 :mod:`~railbeam.noise.chain` (the chain per band, vectorised over pass-bys),
 :mod:`~railbeam.noise.trial` (the Niederwangen pass-by data: measured damper effects) and
 :mod:`~railbeam.noise.effects` (predicted damper effects, variants "model" and "hybrid"),
@@ -24,7 +25,9 @@ its independent grid solution :mod:`~railbeam.noise.hertz_reference`,
 :mod:`~railbeam.noise.coupled_chain` (that contact in band form) and
 :mod:`~railbeam.noise.wheel_radiation` (the wheel's power from its modes, eqs. R1-R3).
 :mod:`~railbeam.noise.passby` (the pass-by at a microphone: every wheel, decaying rail lines,
-sleepers, directivities, ground, exposure over an interval), :mod:`~railbeam.noise.train` (the
+sleepers, directivities, ground, exposure over an interval),
+:mod:`~railbeam.noise.passby_directivity` (its tabulated directivities: the rail's from the BEM,
+the wheel's about the axle per mode family), :mod:`~railbeam.noise.train` (the
 trial's axles, speeds, intervals and site) and :mod:`~railbeam.noise.passby_trial` (every
 pass-by and section at its microphone).
 """
