@@ -12,7 +12,8 @@ with the near rail at y = 0 and the far rail at y = -s, z up with the rail head 
 * per contact and ``point`` source type (the wheel, per mode family) a point at the wheel centre.
 
 Each element of power dW radiates p^2 = rho c dW D(n) / (4 pi r^2) in the unit direction n
-to the microphone, with the directivity D normalised over the whole sphere, int D dOmega = 4 pi
+to the microphone, with the directivity D (a :data:`Directivity`, defined in
+:mod:`railbeam.noise.passby_directivity`) normalised over the whole sphere, int D dOmega = 4 pi
 (a baffled source has D = 0 below its baffle). The defaults (:func:`default_sources`; every one an
 ASSUMPTION, stated in its function):
 
@@ -54,7 +55,7 @@ any time grid (the same C, interpolated; a test checks P1 against its trapezoida
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -63,11 +64,13 @@ from scipy.special import j1
 
 from railbeam._units import DB_PER_NEPER
 from railbeam._validate import positive
+from railbeam.noise.passby_directivity import (
+    Directivity,
+    rail_bem_directivity,
+    tabulated_axisymmetric_directivity,
+)
 from railbeam.noise.radiation import C_AIR, RHO_AIR, piston_efficiency
 
-#: a directivity: (unit directions n (..., 3), wavenumbers k (nb,)) -> D, shape (nb, ...) or
-#: broadcastable to it; normalised so that its integral over the sphere is 4 pi
-Directivity = Callable[[np.ndarray, np.ndarray], np.ndarray]
 P_REF = 2e-5  #: reference pressure [Pa]
 _EPS = 1e-30
 
@@ -184,11 +187,6 @@ def default_sources(rail_depth_m: float = 0.086, sleeper_depth_m: float = 0.18,
             (:func:`~railbeam.noise.passby_directivity.wheel_directivity_tables`); the types
             not given keep the monopole (radial, all) and the axial dipole.
     """
-    from railbeam.noise.passby_directivity import (
-        rail_bem_directivity,
-        tabulated_axisymmetric_directivity,
-    )
-
     if rail_directivity not in RAIL_DIRECTIVITIES:
         raise ValueError(f"rail_directivity must be one of {RAIL_DIRECTIVITIES}, got "
                          f"{rail_directivity!r}")

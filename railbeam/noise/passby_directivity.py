@@ -21,7 +21,8 @@ every polar angle t from the track: an ASSUMPTION (the rail's structural waves a
 resolved). The table is interpolated linearly in phi (periodic, 5 deg) and in log f between its
 bands (held beyond 100 Hz and 5 kHz); each row is rescaled so that its piecewise-linear
 interpolant has mean exactly 1 over Phi (the trapezoidal rule is exact for it; the correction is
-the 72-angle sampling's, < 1e-3 for 60E1).
+the 72-angle sampling's, < 1e-6 for the 60E1 cache). The cache is 60E1's: another rail needs its
+own table (:func:`railbeam.noise.rail_directivity.write_cache`, ``table=``).
 
 Ground: the table's "reflecting" patterns come from the BEM with the rigid plane at the rail
 foot (the sleeper top), so they already contain the coherent image of the rail in that plane
@@ -45,19 +46,22 @@ band's pattern the modes' patterns weighted by their band power.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from functools import lru_cache
 
 import numpy as np
 import numpy.typing as npt
 from scipy.special import gammaln, lpmv
 
-from railbeam.noise.passby import Directivity
 from railbeam.noise.radiation import C_AIR
 from railbeam.noise.rail_directivity import DirectivityTable, load_table
 from railbeam.noise.wheel_modes import WheelModes
 from railbeam.noise.wheel_radiation import WheelPower
 
+#: a directivity: (unit directions n (..., 3), wavenumbers k (nb,)) -> D, shape (nb, ...) or
+#: broadcastable to it; normalised so that its integral over the sphere is 4 pi (re-exported by
+#: :mod:`railbeam.noise.passby`)
+Directivity = Callable[[np.ndarray, np.ndarray], np.ndarray]
 _GRAZING = 1e-12
 
 

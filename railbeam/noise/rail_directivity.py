@@ -294,6 +294,23 @@ def load_table(path: str | Path | None = None) -> DirectivityTable:
     return DirectivityTable(b, phi, {key: np.array(v) for key, v in d.items()})
 
 
+def power_check_max_rel(outline: Any = "60E1",
+                        freq_hz: npt.ArrayLike = (125.0, 250.0, 500.0, 1000.0, 2000.0, 4000.0)
+                        ) -> float:
+    """Largest |W'_ff / W'_surface - 1| over both motions and grounds: the power check.
+
+    Issue 25's absolute check of the rail's power per metre: the far-field intensity (D2)
+    integrated around the section against the BEM's surface power (R1), default mesh.
+    """
+    worst = 0.0
+    for g in GROUNDS:
+        ff = rail_far_field(outline, freq_hz, g, [0.0])
+        for m in MOTIONS:
+            rel = np.abs(ff.power_far_w_per_m[m] / ff.power_surface_w_per_m[m] - 1)
+            worst = max(worst, float(rel.max()))
+    return worst
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m railbeam.noise.rail_directivity --out FILE``: write the cache."""
     ap = argparse.ArgumentParser(description="2D BEM far-field directivity of a rail's "

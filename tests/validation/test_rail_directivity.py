@@ -17,6 +17,7 @@ from railbeam.noise.rail_directivity import (
     band_patterns,
     far_field_amplitude,
     load_table,
+    power_check_max_rel,
     rail_directivity_2d,
     rail_far_field,
 )
@@ -63,6 +64,11 @@ def test_60e1_far_field_power_equals_surface_power(ground: str) -> None:
                                    rtol=0.01)
 
 
+def test_power_check_summary() -> None:
+    """The summary figure of the power check (for the reproduction summary) is below 1 %."""
+    assert 0 < power_check_max_rel("60E1", [400.0, 3150.0]) < 0.01
+
+
 def test_60e1_patterns_mean_one_symmetric_and_zero_below_the_plane() -> None:
     """D2 has mean 1 over the radiating angles (72 samples, trapezoid), the section's symmetry
     about its vertical axis, and no field below the plane."""
@@ -96,5 +102,11 @@ def test_bad_input() -> None:
         rail_far_field("60E1", [500.0], "soft")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="freq_hz"):
         rail_far_field("60E1", [-1.0])
+    from railbeam.noise.passby_directivity import rail_bem_directivity
+
+    with pytest.raises(ValueError, match="motion"):
+        rail_bem_directivity("torsion")
+    with pytest.raises(ValueError, match="ground"):
+        rail_bem_directivity("vertical", "absorbing")
     with pytest.raises(ValueError, match="k must"):
         far_field_amplitude(bem2d.circle_elements(A, 8), np.ones(8), np.ones(8), 0.0, PHI)
