@@ -61,12 +61,17 @@ def section_microphone(section: str, site: Site | None = None) -> Microphone:
                       s.boundary_gain_db)
 
 
-def site_sources(response: TrackNoiseResponse, site: Site | None = None
-                 ) -> dict[str, SourceType]:
-    """The default source types at the site's heights, the chain's wheel and sleeper radii."""
+def site_sources(response: TrackNoiseResponse, site: Site | None = None,
+                 rail_directivity: str = "bem") -> dict[str, SourceType]:
+    """The default source types at the site's heights, the chain's wheel and sleeper radii.
+
+    ``rail_directivity``: see :func:`railbeam.noise.passby.default_sources` (default the rail's
+    60E1 BEM pattern; "cylinder" the cos^2 / sin^2 patterns).
+    """
     s = site if site is not None else load_site()
     return default_sources(s.rail_source_depth_m, s.sleeper_top_depth_m,
-                           response.contact.wheel_radius_m, response.radiators.sleeper_area_m2)
+                           response.contact.wheel_radius_m, response.radiators.sleeper_area_m2,
+                           rail_directivity)
 
 
 def section_model(response: TrackNoiseResponse, section: str, ground: Ground | None = None,
@@ -148,14 +153,20 @@ def section_levels(model: PassbyModel, response: TrackNoiseResponse,
 def trial_levels(responses: Mapping[str, TrackNoiseResponse],
                  roughness: Mapping[str, RoughnessSpectrum], passbys: Passbys | None = None,
                  wheel_roughness_db: float | np.ndarray = DEFAULT_WHEEL_ROUGHNESS_DB,
-                 ground: Ground | None = None) -> dict[str, TrialLevels]:
-    """:func:`section_levels` for every section in ``responses`` (each its own roughness)."""
+                 ground: Ground | None = None, rail_directivity: str = "bem"
+                 ) -> dict[str, TrialLevels]:
+    """:func:`section_levels` for every section in ``responses`` (each its own roughness).
+
+    ``rail_directivity``: the rail sources' pattern (:func:`site_sources`).
+    """
     pb = passbys if passbys is not None else load_passbys()
     missing = [s for s in responses if s not in roughness]
     if missing:
         raise ValueError(f"roughness lacks section(s) {missing}")
-    return {s: section_levels(section_model(r, s, ground), r, roughness[s], s, pb,
-                              wheel_roughness_db) for s, r in responses.items()}
+    return {s: section_levels(section_model(r, s, ground,
+                                            site_sources(r, rail_directivity=rail_directivity)),
+                              r, roughness[s], s, pb, wheel_roughness_db)
+            for s, r in responses.items()}
 
 
 @dataclass(frozen=True)

@@ -122,3 +122,19 @@ def test_microphone_effects_bookkeeping() -> None:
         assert e.n_passbys == int(np.sum(pb.train_type == e.train_type))
     with pytest.raises(ValueError, match="lacks"):
         microphone_effects({"B5": lev["B5"]}, pb)
+
+
+def test_rail_directivity_option_changes_only_the_rail(b5: TrackNoiseResponse) -> None:
+    """trial_levels(rail_directivity=...): the rail sources' levels move, the others do not;
+    a bad name is refused naming the parameter."""
+    from railbeam.noise.passby_trial import trial_levels
+
+    rough = {"B5": load_rail_roughness("B5")}
+    new = trial_levels({"B5": b5}, rough)["B5"].leq_db
+    old = trial_levels({"B5": b5}, rough, rail_directivity="cylinder")["B5"].leq_db
+    for c in ("sleeper", "wheel"):
+        np.testing.assert_array_equal(new[c], old[c])
+    for c in ("rail_vertical", "rail_lateral"):
+        assert np.max(np.abs(new[c] - old[c])) > 1.0
+    with pytest.raises(ValueError, match="rail_directivity"):
+        trial_levels({"B5": b5}, rough, rail_directivity="dipole")
