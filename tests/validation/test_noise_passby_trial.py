@@ -34,13 +34,14 @@ def b5() -> TrackNoiseResponse:
 def _quad_transfer(model, name: str, y: float, k: float) -> float:  # type: ignore[no-untyped-def]
     src = model.sources[name]
     mic = np.array([0.0, model.microphone.distance_m, model.microphone.height_m])
+    direct, image = src.radiation(model.ground.image_factor > 0)
 
     def f(x: float, z: float, mirror: bool) -> float:
         def d(n, kk):  # type: ignore[no-untyped-def]
-            return src.directivity(n * np.array([1.0, 1.0, -1.0]) if mirror else n, kk)
+            return direct(n * np.array([1.0, 1.0, -1.0]) if mirror else n, kk)
         return float(point_transfer(np.array([x, y, z]), mic, d, np.array([k]))[0])
     total = quad(f, -np.inf, np.inf, args=(src.height_m, False), limit=400)[0]
-    if model.ground.image_factor > 0 and not src.baffled:
+    if image:
         z_i = -2 * model.ground.depth_m - src.height_m
         total += quad(f, -np.inf, np.inf, args=(z_i, True), limit=400)[0]
     return total * 10 ** (model.microphone.boundary_gain_db / 10)
@@ -121,3 +122,19 @@ def test_microphone_effects_bookkeeping() -> None:
         assert e.n_passbys == int(np.sum(pb.train_type == e.train_type))
     with pytest.raises(ValueError, match="lacks"):
         microphone_effects({"B5": lev["B5"]}, pb)
+
+
+def test_rail_directivity_option_changes_only_the_rail(b5: TrackNoiseResponse) -> None:
+    """trial_levels(rail_directivity=...): the rail sources' levels move, the others do not;
+    a bad name is refused naming the parameter."""
+    from railbeam.noise.passby_trial import trial_levels
+
+    rough = {"B5": load_rail_roughness("B5")}
+    new = trial_levels({"B5": b5}, rough)["B5"].leq_db
+    old = trial_levels({"B5": b5}, rough, rail_directivity="cylinder")["B5"].leq_db
+    for c in ("sleeper", "wheel"):
+        np.testing.assert_array_equal(new[c], old[c])
+    for c in ("rail_vertical", "rail_lateral"):
+        assert np.max(np.abs(new[c] - old[c])) > 1.0
+    with pytest.raises(ValueError, match="rail_directivity"):
+        trial_levels({"B5": b5}, rough, rail_directivity="dipole")
