@@ -215,7 +215,7 @@ def _far_matrices(x: np.ndarray, el: AxiElements, k: float, orders: np.ndarray, 
     wy = wu[None, :] * el.length[:, None] * y[..., 0]                         # (N, q)
     ph, wph = _gauss01(nphi)
     ph, wph = np.pi * ph, 2 * np.pi * wph                                     # 2 int_0^pi
-    cos_n = wph[:, None] * np.cos(np.outer(ph, orders))                      # (nphi, no)
+    cos_n = (wph[:, None] * np.cos(np.outer(ph, orders))).astype(complex)      # (nphi, no)
     m, n_el = len(x), len(el)
     S = np.empty((len(orders), m, n_el), complex)
     D = np.empty_like(S)
@@ -224,8 +224,10 @@ def _far_matrices(x: np.ndarray, el: AxiElements, k: float, orders: np.ndarray, 
     for i0 in range(0, m, rows):
         xi = x[i0:i0 + rows, None, None, None, :]
         g, dg = _kernels(xi, y[None, :, :, None, :], nrm[None], ph, k)     # (mc, N, q, nphi)
-        S[:, i0:i0 + rows] = np.moveaxis(np.einsum("mjqf,fn,jq->mjn", g, cos_n, wy), 2, 0)
-        D[:, i0:i0 + rows] = np.moveaxis(np.einsum("mjqf,fn,jq->mjn", dg, cos_n, wy), 2, 0)
+        mc = g.shape[0]
+        for out, ker in ((S, g), (D, dg)):
+            prod = (ker.reshape(-1, nphi) @ cos_n).reshape(mc, n_el, GAUSS_FAR, -1)
+            out[:, i0:i0 + rows] = np.moveaxis(np.sum(prod * wy[None, :, :, None], axis=2), 2, 0)
     return S, D
 
 
