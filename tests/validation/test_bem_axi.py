@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _ring_source import ring_source_field
+from scipy.optimize import minimize_scalar
 from scipy.special import lpmv
 
 from railbeam.noise import bem_axi as B
@@ -85,6 +87,30 @@ def test_absolute_pulsating_sphere_pressure() -> None:
     p = B.solve_surface_pressure(el, np.ones(len(el)), ka, 0, B.default_chief_points(el))
     exact = RHO_AIR * C_AIR * (-1j * ka) / (1 - 1j * ka)
     assert np.max(np.abs(p / exact - 1)) < 0.005
+
+
+def test_torus_interior_resonance_needs_chief() -> None:
+    """A closed generator off the axis (a torus, tube radius 0.1 m about r = 0.3 m) driven by a
+    ring source inside it: at the first interior Dirichlet eigenvalue of order 0 (found as the
+    minimum of the plain matrix's smallest singular value, near j_01 / 0.1 = 24.05 rad/m) the
+    plain formulation fails and CHIEF recovers the source's field; away from it both agree."""
+    t = np.linspace(0, 2 * np.pi, 65)[:-1]
+    el = B.polyline_elements(np.c_[0.3 + 0.1 * np.cos(t), 0.1 * np.sin(t)], 1.0, closed=True)
+
+    def smallest_singular_value(k: float) -> float:
+        d = B.operators(el, k, [0])[0].D
+        return float(np.linalg.svd(0.5 * np.eye(len(el)) - d, compute_uv=False)[-1])
+
+    k_star = minimize_scalar(smallest_singular_value, bracket=(23.5, 24.0, 24.5), tol=1e-6).x
+    assert 23.5 < k_star < 24.5
+    cp = B.default_chief_points(el, 8)
+    for k, plain_bad in ((k_star, True), (20.0, False)):
+        p_ex, q = ring_source_field(el.midpoint, el.normal, k, 0, (0.32, 0.03))
+        vn = q / (1j * k * RHO_AIR * C_AIR)
+        errs = [np.linalg.norm(B.solve_surface_pressure(el, vn, k, 0, c) - p_ex)
+                / np.linalg.norm(p_ex) for c in (None, cp)]
+        assert errs[1] < 0.005, (k, errs)
+        assert (errs[0] > 0.5) if plain_bad else (errs[0] < 0.005), (k, errs)
 
 
 def test_bad_input_named() -> None:

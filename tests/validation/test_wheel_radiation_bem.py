@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _ring_source import ring_source_field
 
 from railbeam.noise import bem_axi as B
 from railbeam.noise import wheel_radiation_bem as R
@@ -138,20 +139,6 @@ def test_chain_wrapper_reproduces_the_chain_with_the_model_efficiencies() -> Non
     np.testing.assert_allclose(10 * np.log10(ours / ref.wheel_power_per_r2), 0.0, atol=0.02)
 
 
-def _ring_source(x: np.ndarray, nrm: np.ndarray, k: float, n: int, src: tuple[float, float],
-                 m: int = 2048) -> tuple[np.ndarray, np.ndarray]:
-    """p and dp/dn of a ring source of order n (trapezoidal rule in phi, independent of bem_axi)."""
-    ph = 2 * np.pi * np.arange(m) / m
-    d1 = x[:, 0, None] - src[0] * np.cos(ph)
-    d2 = -src[0] * np.sin(ph)
-    d3 = x[:, 1, None] - src[1]
-    big = np.sqrt(d1**2 + d2**2 + d3**2)
-    g = np.exp(1j * k * big) / (4 * np.pi * big)
-    c = np.cos(n * ph) * (2 * np.pi / m)
-    dg = g * (1j * k - 1 / big) / big * (nrm[:, 0, None] * d1 + nrm[:, 1, None] * d3)
-    return (g * c).sum(axis=1), (dg * c).sum(axis=1)
-
-
 @pytest.mark.parametrize(("freq_hz", "n", "tol", "power_tol"),
                          [(1000.0, 0, 0.01, 0.005), (1000.0, 3, 0.01, 0.005),
                           (5000.0, 1, 0.05, 0.02), (5000.0, 4, 0.05, 0.02)])
@@ -162,7 +149,7 @@ def test_interior_ring_source_on_the_wheel_outline(bm: R.BEMWheelModes, freq_hz:
     5 kHz, 9 elements per wavelength: pressure within 5 %, power within 2 %)."""
     el = bm.elements
     k = 2 * np.pi * freq_hz / C_AIR
-    p_ex, q = _ring_source(el.midpoint, el.normal, k, n, (0.43, 0.07))
+    p_ex, q = ring_source_field(el.midpoint, el.normal, k, n, (0.43, 0.07))
     vn = q / (1j * k * RHO_AIR * C_AIR)
     p = B.solve_surface_pressure(el, vn, k, n, B.default_chief_points(el, 16))
     assert np.linalg.norm(p - p_ex) / np.linalg.norm(p_ex) < tol
