@@ -52,8 +52,9 @@ from railbeam.noise.wheel_modes import WheelModes
 from railbeam.noise.wheel_radiation import WheelPower, WheelRadiator, wheel_sound_power
 
 __all__ = ["RIGID_KEYS", "BEMWheelModes", "WheelBEMRadiation", "bem_efficiency",
-           "bem_wheel_modes", "boundary_polygon", "default_freq_grid_hz", "load_directivity",
-           "load_radiation", "rigid_efficiencies", "solve_radiation", "wheel_sound_power_bem"]
+           "bem_wheel_modes", "boundary_polygon", "default_freq_grid_hz", "default_theta_rad",
+           "family_directivity", "load_directivity", "load_radiation", "rigid_efficiencies",
+           "solve_radiation", "wheel_sound_power_bem"]
 
 RADIATION_FILE = "wheel_fe_920_radiation.csv"
 DIRECTIVITY_FILE = "wheel_fe_920_directivity.csv"
@@ -71,6 +72,12 @@ _HEADER = ("# {what} of the FE wheel (railbeam.noise.wheel_radiation_bem: axisym
 def default_freq_grid_hz() -> np.ndarray:
     """Three points per one-third octave band, 93 Hz - 7 kHz: 100 * 2^(j / 9), j = -1..55."""
     return np.asarray(100.0 * 2.0 ** (np.arange(-1, 56) / 9.0))
+
+
+def default_theta_rad() -> np.ndarray:
+    """Far-field angles: every 0.5 deg within 20 deg of the axis (the beams), else 2.5 deg."""
+    return np.radians(np.unique(np.r_[np.arange(0.0, 20.0, 0.5), np.arange(20.0, 160.0, 2.5),
+                                      np.arange(160.0, 180.01, 0.5)]))
 
 
 def boundary_polygon(model: AxisymmetricModel) -> np.ndarray:
@@ -183,6 +190,8 @@ class WheelBEMRadiation:
         sigma: eq. (RB1) (nf, nm); sigma_rigid: (nf, 2) in the order of ``RIGID_KEYS``.
         theta_rad: far-field angles (nt,); pattern: per unit rms modal velocity, |p|^2 R^2
             (rms) averaged over phi (nf, nm, nt) [Pa^2 m^2 kg]; pattern_rigid (nf, 2, nt).
+        power, power_rigid: the surface power Re int p v* dS per unit rms velocity (nf, nm),
+            (nf, 2) [W kg] (unresolved values kept), so that int pattern dOmega = rho c power.
     """
 
     freq_hz: np.ndarray
@@ -194,6 +203,8 @@ class WheelBEMRadiation:
     theta_rad: np.ndarray | None = None
     pattern: np.ndarray | None = None
     pattern_rigid: np.ndarray | None = None
+    power: np.ndarray | None = None
+    power_rigid: np.ndarray | None = None
 
 
 def solve_radiation(bm: BEMWheelModes, freq_hz: np.ndarray, theta_rad: np.ndarray | None = None,
@@ -211,6 +222,7 @@ def solve_radiation(bm: BEMWheelModes, freq_hz: np.ndarray, theta_rad: np.ndarra
     sig_r = np.zeros((f.size, 2))
     nt = 0 if th is None else th.size
     pat, pat_r = np.zeros((f.size, nm, nt)), np.zeros((f.size, 2, nt))
+    pw, pw_r = np.zeros((f.size, nm)), np.zeros((f.size, 2))
     for i, fi in enumerate(f):
         k = 2 * np.pi * fi / c
         ops = bem_axi.operators(el, k, bm.orders, cp)
@@ -225,13 +237,15 @@ def solve_radiation(bm: BEMWheelModes, freq_hz: np.ndarray, theta_rad: np.ndarra
             # per unit rms velocity; below the solver's precision (Re W < RESOLVED |W|): NaN
             w_rms = np.where(w_c.real > RESOLVED * np.abs(w_c), w_c.real, np.nan)
             ns = sel.size
+            pw[i, sel], pw_r[i, rig] = w_c.real[:ns], w_c.real[ns:]
             sig[i, sel] = w_rms[:ns] / (rho * c * bm.norm[sel])
             sig_r[i, rig] = w_rms[ns:] / (rho * c * bm.rigid_norm[rig])
             if th is not None:
                 d = bem_axi.far_field_pattern(el, p, v, k, n, th, rho, c).T  # peak -> rms: x 1
                 pat[i, sel], pat_r[i, rig] = d[:ns], d[ns:]
     return WheelBEMRadiation(f, bm.n, bm.family, bm.freq_hz, sig, sig_r, th,
-                             pat if th is not None else None, pat_r if th is not None else None)
+                             pat if th is not None else None, pat_r if th is not None else None,
+                             pw, pw_r)
 
 
 def family_directivity(rad: WheelBEMRadiation, modes: WheelModes, band_hz: np.ndarray,
@@ -239,20 +253,26 @@ def family_directivity(rad: WheelBEMRadiation, modes: WheelModes, band_hz: np.nd
                        ) -> dict[str, np.ndarray]:
     """Per family (and rigid motion), D (nb, nt) with int D dOmega = 4 pi (see the module).
 
-    Each band takes the grid frequencies within a factor 2^(1/6) of its centre.
+    Each band takes the grid frequencies within a factor 2^(1/6) of its centre. The sphere
+    integral of the patterns is the surface power (int pattern dOmega = rho c W, exact for the
+    BEM field; tested within 1 %), so the normalisation does not depend on the angle grid.
     """
-    if rad.pattern is None or rad.theta_rad is None or rad.pattern_rigid is None:
+    if (rad.pattern is None or rad.theta_rad is None or rad.pattern_rigid is None
+            or rad.power is None or rad.power_rigid is None):
         raise ValueError("rad has no far-field patterns (solve with theta_rad)")
-    f, th = rad.freq_hz, rad.theta_rad
+    f = rad.freq_hz
     g = np.tile(np.asarray(force_on_wheel, complex), (f.size, 1))
     wq = np.abs(modes.modal_velocities(f, g)) ** 2                                 # (nf, nm)
     fams = {fam: np.array([x == fam for x in rad.family]) for fam in dict.fromkeys(rad.family)}
-    raw = {fam: np.einsum("fm,fmt->ft", wq[:, s], rad.pattern[:, s]) for fam, s in fams.items()}
-    raw |= {key: rad.pattern_rigid[:, j] for j, key in enumerate(RIGID_KEYS)}
+    raw = {fam: (np.einsum("fm,fmt->ft", wq[:, s], rad.pattern[:, s]),
+                 np.einsum("fm,fm->f", wq[:, s], rad.power[:, s])) for fam, s in fams.items()}
+    raw |= {key: (rad.pattern_rigid[:, j], rad.power_rigid[:, j])
+            for j, key in enumerate(RIGID_KEYS)}
     out = {}
-    for fam, r in raw.items():
-        d = np.stack([r[np.abs(np.log2(f / b)) <= 1 / 6 + 1e-9].mean(axis=0) for b in band_hz])
-        integral = 2 * np.pi * np.trapezoid(d * np.sin(th), th, axis=1)
+    for fam, (r, w) in raw.items():
+        sel = [np.abs(np.log2(f / b)) <= 1 / 6 + 1e-9 for b in band_hz]
+        d = np.stack([r[s].mean(axis=0) for s in sel])
+        integral = np.array([w[s].mean() for s in sel]) * RHO_AIR * C_AIR
         out[fam] = 4 * np.pi * d / integral[:, None]
     return out
 
@@ -280,12 +300,13 @@ def write_caches(rad: WheelBEMRadiation, directivity: dict[str, np.ndarray], ban
     assert rad.theta_rad is not None
     with p2.open("w", newline="", encoding="utf-8") as fh:
         fh.write(_HEADER.format(what="Far-field directivity per family (int D dOmega = 4 pi)"))
+        fh.write("# one row per (family, band); the columns after band_hz: D at the polar angle "
+                 "theta [deg] from the axle axis (+z toward the field side) named in the header\n")
         w = csv.writer(fh)
-        w.writerow(("family", "band_hz", "theta_deg", "D"))
+        w.writerow(("family", "band_hz", *(f"{t:g}" for t in np.degrees(rad.theta_rad))))
         for fam, d in directivity.items():
             for b, row in zip(band_hz, d, strict=True):
-                for t, v in zip(np.degrees(rad.theta_rad), row, strict=True):
-                    w.writerow((fam, f"{b:g}", f"{t:.6g}", f"{v:.6e}"))
+                w.writerow((fam, f"{b:g}", *(f"{v:.5g}" for v in row)))
     return p1, p2
 
 
@@ -312,11 +333,11 @@ def load_directivity(path: str | Path | None = None
     rows = list(csv.DictReader(ln for ln in p.read_text(encoding="utf-8").splitlines()
                                if not ln.startswith("#")))
     out = {}
+    th = np.radians(np.array([float(c) for c in list(rows[0])[2:]]))
     for fam in dict.fromkeys(r["family"] for r in rows):
         sel = [r for r in rows if r["family"] == fam]
-        band = np.array(list(dict.fromkeys(float(r["band_hz"]) for r in sel)))
-        th = np.radians(np.array(list(dict.fromkeys(float(r["theta_deg"]) for r in sel))))
-        d = np.array([float(r["D"]) for r in sel]).reshape(band.size, th.size)
+        band = np.array([float(r["band_hz"]) for r in sel])
+        d = np.array([[float(v) for v in list(r.values())[2:]] for r in sel])
         out[fam] = (th, band, d)
     return out
 
@@ -404,7 +425,7 @@ def main(argv: list[str] | None = None) -> int:
     bm = bem_wheel_modes(subdivide=args.subdivide)
     t1 = time.perf_counter()
     f = default_freq_grid_hz()
-    th = np.radians(np.arange(0.0, 180.1, 5.0))
+    th = default_theta_rad()
     rad = solve_radiation(bm, f, th)
     t2 = time.perf_counter()
     band = np.asarray(third_octave_bands(100.0, 6300.0).nominal_hz, dtype=float)

@@ -19,7 +19,7 @@ from railbeam.noise.radiation import C_AIR, RHO_AIR
 from railbeam.noise.wheel_fe_modes import FEWheel
 from railbeam.noise.wheel_radiation import wheel_sound_power
 
-THETA = np.radians(np.arange(0.0, 180.1, 5.0))
+THETA = R.default_theta_rad()
 #: the 1 kHz band's three grid points (100 * 2^(j / 9), j = 29, 30, 31: indices 30-32)
 SUBSET = slice(30, 33)
 
@@ -67,8 +67,9 @@ def test_directivity_cache_equals_fresh_solve(bm: R.BEMWheelModes,
         np.testing.assert_allclose(th, THETA, atol=1e-12)
         row = dc[list(band).index(1000.0)]
         np.testing.assert_allclose(row, d[fam][0], rtol=1e-4, atol=1e-9)
+        # normalised by the surface power: the angle integral of the table gives 4 pi again
         integral = 2 * np.pi * np.trapezoid(row * np.sin(th), th)
-        assert integral == pytest.approx(4 * np.pi, rel=1e-6)
+        assert integral == pytest.approx(4 * np.pi, rel=0.01), fam
 
 
 def test_surface_power_equals_far_field_power(bm: R.BEMWheelModes) -> None:
