@@ -24,9 +24,12 @@ rigid terms: the lateral translation (n = 0, U_z = 1) sigma = W / (rho c S_axial
 vertical translation (n = 1, U_r = 1, U_t = -1) sigma = W / (rho c S_radial |V|^2 / 2).
 
 Directivity per family: the far-field |p|^2 R^2 averaged over phi (polar angle theta from the
-axle axis, +z toward the field side), summed over the family's modes weighted by |modal
-velocity|^2 under a unit radial contact force (the chain's main excitation; a stated choice),
-averaged over each band's frequencies and normalised so that int D dOmega = 4 pi.
+axle axis, +z toward the field side; :func:`default_theta_rad`, every 0.5 deg within 20 deg of
+the axis where the beams of the axial motions are), summed over the family's modes weighted by
+|modal velocity|^2 under a unit radial contact force (the chain's main excitation; a stated
+choice), averaged over each band's frequencies and normalised so that int D dOmega = 4 pi (by
+the surface power, which equals the far-field integral). The rigid-body motions get their own
+rows (``RIGID_KEYS``).
 
 ``python -m railbeam.noise.wheel_radiation_bem`` regenerates ``data/wheel_fe_920_radiation.csv``
 and ``data/wheel_fe_920_directivity.csv`` (a test recomputes a subset of both).
@@ -375,6 +378,10 @@ def bem_efficiency(freq_hz: np.ndarray, modes: WheelModes | None = None,
 
     Raises:
         ValueError: if ``modes`` are not the modes of ``radiation``.
+
+    Example:
+        >>> bem_efficiency(np.array([500.0, 1000.0])).shape  # the cached 920 mm wheel's modes
+        (2, 39)
     """
     f = np.asarray(freq_hz, dtype=float)
     if f.ndim != 1 or np.any(~np.isfinite(f)) or np.any(f <= 0):
@@ -400,7 +407,18 @@ def rigid_efficiencies(freq_hz: np.ndarray, radiation: WheelBEMRadiation | None 
 def wheel_sound_power_bem(modes: WheelModes, freq_hz: np.ndarray, force_on_wheel: np.ndarray,
                           radiator: WheelRadiator | None = None,
                           radiation: WheelBEMRadiation | None = None) -> WheelPower:
-    """Eq. (R1) with the BEM efficiencies for the modes and the rigid-body motions."""
+    """Eq. (R1) with the BEM efficiencies for the modes and the rigid-body motions.
+
+    Args:
+        modes: the wheel's modes (those of the cache, see :func:`bem_efficiency`).
+        freq_hz: frequencies [Hz], 1-D, > 0.
+        force_on_wheel: (radial, axial) rms force on the wheel [N], (nf, 2).
+        radiator: the areas of eq. (R1) (default :class:`WheelRadiator`).
+        radiation: the efficiencies (default :func:`load_radiation`).
+
+    Returns:
+        :class:`railbeam.noise.wheel_radiation.WheelPower` (by_family["rigid"]: the BEM's).
+    """
     f = np.asarray(freq_hz, dtype=float)
     rad = WheelRadiator() if radiator is None else radiator
     r = load_radiation() if radiation is None else radiation
