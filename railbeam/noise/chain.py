@@ -87,6 +87,8 @@ class TrackNoiseResponse:
     wheel_power_per_r2 : band mean of the wheel's sound power per unit roughness, eq. (W4)
         [W/m^2] (nb,) (``wheel="cnossos"``: the CNOSSOS-EU band value per contact, eq. C2 of
         :mod:`railbeam.noise.cnossos`); None (no wheel radiation) for a response built without it
+    wheel_power_by_family : the coupled interaction's wheel power per unit roughness by mode
+        family and rigid-body motion (band means, W/m^2), or None (the vertical interaction)
     rail_outline : the rail's outline whose boundary elements radiate (``rail_model="bem"``;
         :func:`railbeam.core.points.section_outline` of the track's section; None: 60E1)
     """
@@ -101,6 +103,7 @@ class TrackNoiseResponse:
     sleeper_spacing_m: float = 0.6
     wheel_power_per_r2: np.ndarray | None = None
     rail_outline: object = field(default=None, compare=False)
+    wheel_power_by_family: dict[str, np.ndarray] | None = field(default=None, compare=False)
 
     @property
     def band_hz(self) -> np.ndarray:
@@ -226,6 +229,7 @@ def track_response(track: TrackModel, contact: Contact | None = None,
     n = wheel_points_per_band
     if interaction_model == "coupled" and c.wheel in ("fe", "modal"):
         from railbeam.noise.coupled_chain import default_wheel_modes, fine_interaction
+        from railbeam.noise.wheel_fe_modes import FEWheel
         from railbeam.noise.wheel_radiation import wheel_sound_power
 
         wm = default_wheel_modes(c)
@@ -239,7 +243,12 @@ def track_response(track: TrackModel, contact: Contact | None = None,
         il = np.abs(cpl.rail_lateral_head) ** 2 * length_l
         sleeper = np.abs(_interp_complex(ff, f, rr.sleeper_transfer)) ** 2 * iv
         wheel_v2 = np.abs(cpl.wheel_velocity[:, 0]) ** 2
-        wheel_band = _band_mean(wheel_sound_power(wm, ff, -cpl.force).total, n)
+        wm_data = c.wheel_model
+        power = wm_data.radiated_power(ff, -cpl.force) if isinstance(wm_data, FEWheel) \
+            else wheel_sound_power(wm, ff, -cpl.force)
+        wheel_band = _band_mean(power.total, n)
+        by_family = {k: _band_mean(v, n) for k, v in (power.by_family | power.rigid_parts
+                                                      ).items()}
     else:
         force2 = np.abs(act.rail_vertical / (1j * 2 * np.pi * ff * alpha_r)) ** 2  # |F / r|^2
         w2f2 = (2 * np.pi * ff) ** 2 * force2
@@ -251,6 +260,7 @@ def track_response(track: TrackModel, contact: Contact | None = None,
             wheel_band = cnossos_wheel_power(b.nominal_hz, cnossos_diameter_mm(c))
         else:
             wheel_band = _band_mean(c.wheel_power(ff, np.sqrt(force2)), n)
+        by_family = None
     v2 = {"rail_vertical": _band_mean(iv, n), "rail_lateral": _band_mean(il, n),
           "sleeper": _band_mean(sleeper, n)}
     shares = {"rail": _band_mean(act.share_rail, n), "wheel": _band_mean(act.share_wheel, n),
@@ -263,7 +273,7 @@ def track_response(track: TrackModel, contact: Contact | None = None,
                              "track's section has none: build it with RailSection.from_outline "
                              "or a library rail, or use Radiators(rail_model='cylinder')")
     return TrackNoiseResponse(b, v2, _band_mean(wheel_v2, n), decay, shares, c, rad,
-                              track.params.sleeper_spacing, wheel_band, outline)
+                              track.params.sleeper_spacing, wheel_band, outline, by_family)
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ from railbeam.noise.interaction2 import (
     rail_receptance_matrix,
 )
 from railbeam.noise.wheel import ModalWheel
+from railbeam.noise.wheel_fe_modes import FEWheel
 from railbeam.noise.wheel_modes import WheelModes, from_modal_wheel
 from railbeam.noise.wheel_radiation import WheelRadiator, wheel_sound_power
 from railbeam.track.model import TrackModel
@@ -95,7 +96,9 @@ def coupled_track_response(track: TrackModel, contact: Contact | None = None,
             contact springs (eqs. E5, I3), its offset the place on the crown.
         wheel: the wheel's modes (default: ``contact.wheel_model`` -- the ring wheel, or an
             FE wheel by :meth:`railbeam.noise.wheel_fe_modes.FEWheel.wheel_modes`).
-        radiator: the wheel's radiating geometry (default :class:`WheelRadiator`).
+        radiator: the wheel's radiating geometry (default: the FE wheel's own radiation,
+            :meth:`railbeam.noise.wheel_fe_modes.FEWheel.radiated_power`, else
+            :class:`WheelRadiator`).
         lateral: the lateral contact (:data:`railbeam.noise.interaction2.LATERAL_CONTACT_OPTIONS`).
         bands: bands (default 100 Hz - 5 kHz).
         points_per_band: frequencies per band of the rail's receptances.
@@ -114,7 +117,11 @@ def coupled_track_response(track: TrackModel, contact: Contact | None = None,
     f = b.sample(points_per_band).ravel()
     ff = b.sample(wheel_points_per_band).ravel()
     out = fine_interaction(track, c, w, f, ff, lateral, speed_m_s)
-    power = wheel_sound_power(w, ff, -out.force, radiator)
+    wm = c.wheel_model
+    if wheel is None and radiator is None and isinstance(wm, FEWheel):
+        power = wm.radiated_power(ff, -out.force)  # the FE wheel's own (BEM by default)
+    else:
+        power = wheel_sound_power(w, ff, -out.force, radiator)
     n = wheel_points_per_band
 
     def mean(x: np.ndarray) -> np.ndarray:

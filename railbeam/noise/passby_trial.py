@@ -62,16 +62,37 @@ def section_microphone(section: str, site: Site | None = None) -> Microphone:
 
 
 def site_sources(response: TrackNoiseResponse, site: Site | None = None,
-                 rail_directivity: str = "bem") -> dict[str, SourceType]:
+                 rail_directivity: str = "bem", wheel_directivity: str = "bem"
+                 ) -> dict[str, SourceType]:
     """The default source types at the site's heights, the chain's wheel and sleeper radii.
 
     ``rail_directivity``: see :func:`railbeam.noise.passby.default_sources` (default the rail's
-    60E1 BEM pattern; "cylinder" the cos^2 / sin^2 patterns).
+    60E1 BEM pattern; "cylinder" the cos^2 / sin^2 patterns). ``wheel_directivity``: "bem"
+    (default): the FE wheel's far-field pattern about the axle from its boundary elements, the
+    families weighted per band by their power in ``response``
+    (:func:`railbeam.noise.wheel_radiation_bem.wheel_directivity_table`; both wheels of an axle
+    take the near-side orientation, the field side toward the microphone -- the pattern's
+    front-back asymmetry is small, an approximation); "monopole" the first version's. A
+    response without per-family wheel powers (the vertical interaction, the ring or the
+    CNOSSOS wheel) keeps the monopole.
     """
+    if wheel_directivity not in ("bem", "monopole"):
+        raise ValueError(f"wheel_directivity must be 'bem' or 'monopole', got "
+                         f"{wheel_directivity!r}")
     s = site if site is not None else load_site()
+    tables = None
+    by_family = response.wheel_power_by_family
+    from railbeam.noise.wheel_fe_modes import FEWheel
+
+    wheel = response.contact.wheel_model
+    if wheel_directivity == "bem" and by_family is not None and isinstance(wheel, FEWheel) \
+            and wheel.radiation == "bem":
+        from railbeam.noise.wheel_radiation_bem import wheel_directivity_table
+
+        tables = {"wheel": wheel_directivity_table(by_family, response.band_hz)}
     return default_sources(s.rail_source_depth_m, s.sleeper_top_depth_m,
                            response.contact.wheel_radius_m, response.radiators.sleeper_area_m2,
-                           rail_directivity)
+                           rail_directivity, tables)
 
 
 def section_model(response: TrackNoiseResponse, section: str, ground: Ground | None = None,

@@ -50,7 +50,7 @@ from railbeam._validate import positive
 from railbeam.noise.wheel_modes import WheelModes
 
 if TYPE_CHECKING:
-    from railbeam.noise.wheel_radiation import WheelRadiator
+    from railbeam.noise.wheel_radiation import WheelPower, WheelRadiator
 
 __all__ = ["CSV_COLUMNS", "DATA_FILE", "FEWheel", "FEModeTable", "read_modes",
            "solve_wheel_modes", "twins_damping", "write_modes"]
@@ -260,15 +260,24 @@ class FEWheel:
         modes: the mode table (default: the cached 920 mm wheel).
         mass_kg: unsprung mass per wheel for the rigid-body line [kg] (600 kg).
         rigid_body: add -1 / (M w^2) on the diagonal (False: the clamped-bore wheel alone).
+        radiation: the modes' radiation efficiencies: "bem" (default: the axisymmetric boundary
+            elements of :mod:`railbeam.noise.wheel_radiation_bem`, the cached wheel's own or,
+            for another table, the nearest cached mode's of the same order and family), or a
+            model of :class:`railbeam.noise.wheel_radiation.WheelRadiator` ("multipole",
+            "baffled").
     """
 
     modes: FEModeTable | None = None
     mass_kg: float = 600.0
     rigid_body: bool = True
+    radiation: str = "bem"
 
     def __post_init__(self) -> None:
         """Check the fields."""
         positive("mass_kg", self.mass_kg, bounds=(50.0, 3000.0), unit="kg")
+        if self.radiation not in ("bem", "multipole", "baffled"):
+            raise ValueError(f"radiation must be 'bem', 'multipole' or 'baffled', got "
+                             f"{self.radiation!r}")
         if self.modes is not None and not isinstance(self.modes, FEModeTable):
             raise TypeError(f"modes must be FEModeTable, got {type(self.modes)}")
 
@@ -316,21 +325,31 @@ class FEWheel:
 
         Every mode (all families: the radial force at the contact, which lies off the web,
         drives the axial modes too) and the rigid-body line radiate, each with its efficiency
-        (:meth:`wheel_modes` and :func:`railbeam.noise.wheel_radiation.wheel_sound_power`).
+        (:meth:`radiated_power`).
 
         Args:
             freq_hz: frequencies [Hz], 1-D.
             force: the radial (vertical) contact force amplitudes [N] (nf,).
             modal: False: the rigid-body motion's power alone.
         """
-        from railbeam.noise.wheel_radiation import wheel_sound_power
-
         f = np.asarray(freq_hz, dtype=float)
         g = np.asarray(force, dtype=complex)
         if g.shape != f.shape:
             raise ValueError(f"force must have the shape of freq_hz {f.shape}, got {g.shape}")
-        p = wheel_sound_power(self._wheel_modes, f, np.stack([g, np.zeros_like(g)], axis=1))
+        p = self.radiated_power(f, np.stack([g, np.zeros_like(g)], axis=1))
         return np.asarray(p.total if modal else p.by_family["rigid"])
+
+    def radiated_power(self, freq_hz: np.ndarray, force_on_wheel: np.ndarray) -> WheelPower:
+        """Eq. (R1) for (radial, axial) forces on the wheel (nf, 2) [N], by :attr:`radiation`."""
+        from railbeam.noise.wheel_radiation import WheelRadiator, wheel_sound_power
+
+        f = np.asarray(freq_hz, dtype=float)
+        if self.radiation == "bem":
+            from railbeam.noise.wheel_radiation_bem import wheel_sound_power_bem
+
+            return wheel_sound_power_bem(self._wheel_modes, f, force_on_wheel)
+        return wheel_sound_power(self._wheel_modes, f, force_on_wheel,
+                                 WheelRadiator(model=self.radiation))
 
     @cached_property
     def _wheel_modes(self) -> WheelModes:

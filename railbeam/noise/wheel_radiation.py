@@ -51,7 +51,7 @@ Radiation efficiencies, two models (``WheelRadiator.model``):
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.special import jv, roots_legendre, spherical_jn, spherical_yn
@@ -174,17 +174,22 @@ class WheelPower:
 
     total : all modes and the rigid-body motions; by_family : {family or "rigid": (nf,)}
     per_mode : (nf, n_modes)
+    rigid_parts : {"rigid-vertical", "rigid-lateral"}: the two rigid-body motions' shares of
+        by_family["rigid"] (nf,)
     """
 
     freq_hz: np.ndarray
     total: np.ndarray
     by_family: dict[str, np.ndarray]
     per_mode: np.ndarray
+    rigid_parts: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 def wheel_sound_power(modes: WheelModes, freq_hz: np.ndarray, force_on_wheel: np.ndarray,
                       radiator: WheelRadiator | None = None,
-                      efficiency: np.ndarray | None = None) -> WheelPower:
+                      efficiency: np.ndarray | None = None,
+                      rigid_efficiency: tuple[np.ndarray, np.ndarray] | None = None
+                      ) -> WheelPower:
     """Eq. (R1): the wheel's sound power for the contact forces on it.
 
     Args:
@@ -195,7 +200,10 @@ def wheel_sound_power(modes: WheelModes, freq_hz: np.ndarray, force_on_wheel: np
             roughness.
         radiator: radiating geometry and model (default :class:`WheelRadiator`).
         efficiency: optional sigma per mode (nf, n_modes) instead of the radiator's model (e.g.
-            from a boundary-element solution); the rigid-body terms keep the model's.
+            from a boundary-element solution).
+        rigid_efficiency: optional (vertical, lateral) sigma of the rigid-body motions (nf,)
+            each, normalised as the model's (radial area and |V|^2 / 2 vertically, the axial
+            area and |V|^2 laterally); default the model's.
 
     Returns:
         :class:`WheelPower`.
@@ -221,10 +229,14 @@ def wheel_sound_power(modes: WheelModes, freq_hz: np.ndarray, force_on_wheel: np
     w = 2 * np.pi * f
     rigid_v = 1j * w[:, None] * g / (-w[:, None] ** 2 * np.array(
         [modes.rigid_mass_vertical_kg, modes.rigid_mass_lateral_kg]))
-    rigid = RHO_AIR * C_AIR * (
-        rad.area_m2("radial") * rad.efficiency("radial", 1, f) * np.abs(rigid_v[:, 0]) ** 2 / 2
-        + rad.area_m2("axial-0") * rad.efficiency("axial-0", 0, f) * np.abs(rigid_v[:, 1]) ** 2)
+    sv, sl = (rad.efficiency("radial", 1, f), rad.efficiency("axial-0", 0, f)) \
+        if rigid_efficiency is None else rigid_efficiency
+    parts = {"rigid-vertical": RHO_AIR * C_AIR * rad.area_m2("radial") * sv
+             * np.abs(rigid_v[:, 0]) ** 2 / 2,
+             "rigid-lateral": RHO_AIR * C_AIR * rad.area_m2("axial-0") * sl
+             * np.abs(rigid_v[:, 1]) ** 2}
+    rigid = parts["rigid-vertical"] + parts["rigid-lateral"]
     fams = {fam: per_mode[:, [i for i, x in enumerate(modes.family) if x == fam]].sum(axis=1)
             for fam in dict.fromkeys(modes.family)}
     fams["rigid"] = rigid
-    return WheelPower(f, per_mode.sum(axis=1) + rigid, fams, per_mode)
+    return WheelPower(f, per_mode.sum(axis=1) + rigid, fams, per_mode, parts)

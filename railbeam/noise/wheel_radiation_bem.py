@@ -345,6 +345,53 @@ def load_directivity(path: str | Path | None = None
     return out
 
 
+def wheel_directivity_table(power_by_family: dict[str, np.ndarray], band_hz: np.ndarray,
+                            tables: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]
+                            | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The whole wheel's pattern per band: the families' BEM patterns weighted by their power.
+
+    D(band, theta) = sum_fam W_fam(band) D_fam(band, theta) / sum_fam W_fam(band), the families'
+    patterns (each normalised to 4 pi) from the cache (:func:`load_directivity`), their powers
+    e.g. the chain's ``TrackNoiseResponse.wheel_power_by_family`` (the rigid-body motions as
+    "rigid-vertical" and "rigid-lateral"; the merged "rigid" is skipped). The families' fields
+    are summed in energy (modes of different n are orthogonal over the circumference; within a
+    family the cache's own weighting holds).
+
+    Args:
+        power_by_family: {family: power (nb,)} at ``band_hz``.
+        band_hz: the bands' nominal centres [Hz]; each must be a band of the cache.
+        tables: the family patterns (default :func:`load_directivity`).
+
+    Returns:
+        (theta_rad (nt,), band_hz (nb,), D (nb, nt)) for
+        :func:`railbeam.noise.passby_directivity.tabulated_axisymmetric_directivity`.
+
+    Raises:
+        ValueError: a band or a family the cache does not have, or no power in a band.
+    """
+    tab = load_directivity() if tables is None else tables
+    b = np.asarray(band_hz, dtype=float)
+    fams = [k for k in power_by_family if k != "rigid"]
+    missing = [k for k in fams if k not in tab]
+    if missing:
+        raise ValueError(f"no directivity for {missing} (have {sorted(tab)})")
+    theta = tab[fams[0]][0]
+    num = np.zeros((b.size, theta.size))
+    den = np.zeros(b.size)
+    for k in fams:
+        th, bands, d = tab[k]
+        idx = np.array([int(np.argmin(np.abs(np.log(bands / x)))) for x in b])
+        if np.any(np.abs(np.log(bands[idx] / b)) > 0.05):
+            raise ValueError(f"band_hz {b.tolist()} are not all bands of the directivity cache "
+                             f"({bands.tolist()})")
+        w = np.asarray(power_by_family[k], dtype=float)
+        num += w[:, None] * d[idx]
+        den += w
+    if np.any(~(den > 0)):
+        raise ValueError("power_by_family has no power in some band")
+    return theta, b, num / den[:, None]
+
+
 def _loglog(f_new: np.ndarray, f: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Interpolate log y in log f per column over its resolved (finite) values.
 
@@ -420,18 +467,46 @@ def wheel_sound_power_bem(modes: WheelModes, freq_hz: np.ndarray, force_on_wheel
         :class:`railbeam.noise.wheel_radiation.WheelPower` (by_family["rigid"]: the BEM's).
     """
     f = np.asarray(freq_hz, dtype=float)
-    rad = WheelRadiator() if radiator is None else radiator
     r = load_radiation() if radiation is None else radiation
-    base = wheel_sound_power(modes, f, force_on_wheel, rad, bem_efficiency(f, modes, r))
-    sv, sl = rigid_efficiencies(f, r)
-    g = np.asarray(force_on_wheel, dtype=complex)
-    w = 2 * np.pi * f
-    rv = 1j * w[:, None] * g / (-w[:, None] ** 2 * np.array(
-        [modes.rigid_mass_vertical_kg, modes.rigid_mass_lateral_kg]))
-    rigid = RHO_AIR * C_AIR * (rad.area_m2("radial") * sv * np.abs(rv[:, 0]) ** 2 / 2
-                               + rad.area_m2("axial-0") * sl * np.abs(rv[:, 1]) ** 2)
-    fams = dict(base.by_family) | {"rigid": rigid}
-    return WheelPower(f, base.per_mode.sum(axis=1) + rigid, fams, base.per_mode)
+    return wheel_sound_power(modes, f, force_on_wheel, radiator, matched_efficiency(f, modes, r),
+                             rigid_efficiencies(f, r))
+
+
+def matched_efficiency(freq_hz: np.ndarray, modes: WheelModes,
+                       radiation: WheelBEMRadiation | None = None) -> np.ndarray:
+    """The BEM sigma for ``modes``: the cache's own, or, for another wheel, its nearest mode's.
+
+    The cached modes' efficiencies exactly (:func:`bem_efficiency`) when ``modes`` are the
+    cache's. For another wheel (another web, another damping: e.g. chapter 13's explorer) each
+    mode takes sigma(f) of the cached mode of the same order n and family nearest in frequency
+    (an APPROXIMATION: a mode's efficiency is set mostly by its order, family and frequency), and
+    the multipole model of :class:`WheelRadiator` where the cache has no such mode.
+
+    Args:
+        freq_hz: frequencies [Hz], 1-D, > 0.
+        modes: the wheel's modes.
+        radiation: the efficiencies (default :func:`load_radiation`).
+
+    Returns:
+        sigma (nf, n_modes).
+    """
+    f = np.asarray(freq_hz, dtype=float)
+    r = load_radiation() if radiation is None else radiation
+    try:
+        return bem_efficiency(f, modes, r)
+    except ValueError:
+        pass
+    cached = _loglog(f, r.freq_hz, r.sigma)
+    fam_c = np.array(r.family)
+    out = np.empty((f.size, modes.size))
+    rad = WheelRadiator()
+    for m, (n, fam, fm) in enumerate(zip(modes.n, modes.family, modes.freq_hz, strict=True)):
+        same = np.flatnonzero((r.n == n) & (fam_c == fam))
+        if same.size == 0:
+            out[:, m] = rad.efficiency(fam, int(n), f)
+            continue
+        out[:, m] = cached[:, same[np.argmin(np.abs(np.log(r.mode_freq_hz[same] / fm)))]]
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
