@@ -54,9 +54,13 @@ def test_absorbing_ballast_is_quieter_than_reflecting() -> None:
         # a null near the microphone's direction in free field): no 3 dB bound on the total
         assert 0 < float(r["IC error"]) - float(a["IC error"])
         lr, la = nm.levels(v, "reflecting")[nm.REFERENCE], nm.levels(v, "absorbing")[nm.REFERENCE]
-        # the wheel's image is added in energy: losing it costs between 0 and 3 dB per band
+        # the wheel's image is added in energy: losing it costs something in every band, and
+        # at most 3 dB for the first links' monopole wheel (the image's own direction has the
+        # same pattern); the BEM wheel's image is heard in the mirror direction of its pattern
         d = (lr.leq_db["wheel"] - la.leq_db["wheel"])[np.isfinite(lr.leq_db["wheel"])]
-        assert d.size and np.all(d > 0) and np.all(d <= 3.011)
+        assert d.size and np.all(d > 0)
+        if v == nm.MIC_VARIANTS[1]:
+            assert np.all(d <= 3.011)
         # the sleepers are baffled: no image either way
         np.testing.assert_allclose(lr.leq_db["sleeper"], la.leq_db["sleeper"], atol=1e-9)
 

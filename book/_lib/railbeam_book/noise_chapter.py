@@ -23,6 +23,7 @@ import pandas as pd
 from railbeam.noise.chain import (
     COMPONENTS,
     NoisePrediction,
+    Radiators,
     TrackNoiseResponse,
     predict,
     track_response,
@@ -106,10 +107,29 @@ def b5_fit(n_starts: int = 2) -> FitResult:
                      exclude=NIEDERWANGEN_EXCLUDE, n_starts=n_starts)
 
 
+#: The chain's first links, which the chapter's sections from "The chain" to "Against
+#: CNOSSOS-EU" build and test: the ring wheel (``Contact(wheel="modal")``), the rail as the
+#: equivalent cylinder, the vertical contact alone, 400 interaction points per band (enough for
+#: the ring wheel's loss factor 1e-3). The library's defaults are the links the later sections
+#: compute from geometry (the FE wheel, the BEM rail, the coupled contact).
+FIRST_LINKS = {"radiators": Radiators(rail_model="cylinder"), "interaction_model": "vertical",
+               "wheel_points_per_band": 400}
+
+
+def chain_response(track: TrackModel, contact: Contact | None = None, method: str = "decay"
+                   ) -> TrackNoiseResponse:
+    """:func:`railbeam.noise.track_response` with the first links (:data:`FIRST_LINKS`).
+
+    ``contact`` defaults to the ring wheel, ``Contact(wheel="modal")``.
+    """
+    c = Contact(wheel="modal") if contact is None else contact
+    return track_response(track, c, method=method, **FIRST_LINKS)  # type: ignore[arg-type]
+
+
 @lru_cache(maxsize=2)
 def b5_response(method: str = "decay") -> TrackNoiseResponse:
-    """The chain's track part for B5's fitted track."""
-    return track_response(TrackModel(b5_fit().params), method=method)
+    """The chain's track part for B5's fitted track (the first links)."""
+    return chain_response(TrackModel(b5_fit().params), method=method)
 
 
 @lru_cache(maxsize=1)
@@ -155,7 +175,7 @@ def shape_comparison(wheel_roughness_db: float = DEFAULT_WHEEL_ROUGHNESS_DB,
     """
     pb = load_passbys()
     rough = b5_roughness() if roughness is None else roughness
-    resp = b5_response(method) if contact is None else track_response(
+    resp = b5_response(method) if contact is None else chain_response(
         TrackModel(b5_fit().params), contact, method=method)
     pred = predict(resp, rough, pb.speed_kmh / 3.6, wheel_roughness_db)
     keep = _effect_band_mask(pred.band_hz)
@@ -339,7 +359,7 @@ def section_responses() -> dict[str, TrackNoiseResponse]:
     out = {REFERENCE_SECTION: b5_response()}
     for s, (track, damper) in fitted_models().items():
         if s in DAMPER_SECTIONS:
-            out[s] = track_response(TrackModel(track.replace(damper=damper)))
+            out[s] = chain_response(TrackModel(track.replace(damper=damper)))
     return out
 
 
@@ -427,9 +447,9 @@ def effect_decomposition() -> pd.DataFrame:
     cases = {
         "roughness only": ({s: r5 for s in secs}, own),
         "undamped track only": ({REFERENCE_SECTION: r5, **{
-            s: track_response(TrackModel(tracks[s][0])) for s in DAMPER_SECTIONS}}, same),
+            s: chain_response(TrackModel(tracks[s][0])) for s in DAMPER_SECTIONS}}, same),
         "damper only (on B5's track)": ({REFERENCE_SECTION: r5, **{
-            s: track_response(TrackModel(b5p.replace(damper=tracks[s][1])))
+            s: chain_response(TrackModel(b5p.replace(damper=tracks[s][1])))
             for s in DAMPER_SECTIONS}}, same),
         "all (the prediction)": (section_responses(), own)}
     rows = []
@@ -490,7 +510,7 @@ def plot_wheel_receptance() -> Any:
     a.set_ylim(1e-12, 1e-6)
     a.set_ylabel("|receptance| [m/N]")
     a.set_title("(a) wheel receptance at the contact")
-    mass = track_response(TrackModel(b5_fit().params), Contact(wheel="mass"))
+    mass = chain_response(TrackModel(b5_fit().params), Contact(wheel="mass"))
     for resp, lab, ls in ((modal, "modal wheel", "-"), (mass, "mass-only wheel", "--")):
         assert resp.wheel_power_per_r2 is not None
         b.semilogx(resp.band_hz, 10 * np.log10(resp.wheel_power_per_r2), ls,
@@ -512,13 +532,15 @@ def wheel_model_sensitivity() -> pd.DataFrame:
     tracks and roughness (all pass-bys, both train types pooled).
     """
     base = ModalWheel()
-    cases = {"modal (default)": Contact(),
-             "web stiffness x0.5": Contact(modal_wheel=replace(
+    cases = {"modal (default)": Contact(wheel="modal"),
+             "web stiffness x0.5": Contact(wheel="modal", modal_wheel=replace(
                  base, web_thickness_m=base.web_thickness_m / 2)),
-             "web stiffness x2": Contact(modal_wheel=replace(
+             "web stiffness x2": Contact(wheel="modal", modal_wheel=replace(
                  base, web_thickness_m=base.web_thickness_m * 2)),
-             "loss factor 1e-4": Contact(modal_wheel=replace(base, loss_factor=1e-4)),
-             "loss factor 1e-2": Contact(modal_wheel=replace(base, loss_factor=1e-2)),
+             "loss factor 1e-4": Contact(wheel="modal", modal_wheel=replace(base,
+                                                                            loss_factor=1e-4)),
+             "loss factor 1e-2": Contact(wheel="modal", modal_wheel=replace(base,
+                                                                            loss_factor=1e-2)),
              "mass only": Contact(wheel="mass")}
     secs = (REFERENCE_SECTION, *DAMPER_SECTIONS)
     tracks = {REFERENCE_SECTION: TrackModel(b5_fit().params), **{
@@ -527,7 +549,7 @@ def wheel_model_sensitivity() -> pd.DataFrame:
     rough = {s: load_rail_roughness(s) for s in secs}
     rows = []
     for case, c in cases.items():
-        pred = predicted_effects({s: track_response(tracks[s], c) for s in secs}, rough)
+        pred = predicted_effects({s: chain_response(tracks[s], c) for s in secs}, rough)
         row: dict[str, Any] = {"wheel": case}
         for s in DAMPER_SECTIONS:
             row[f"{s} model_dBA"] = round(float(np.mean(np.concatenate(

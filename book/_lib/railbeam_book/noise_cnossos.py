@@ -15,7 +15,6 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from railbeam.noise.chain import track_response
 from railbeam.noise.cnossos_compare import (
     Comparison,
     contact_filter_comparison,
@@ -31,6 +30,7 @@ from railbeam.track.trackfile import load_track
 from railbeam_book.dampers import REFERENCE_SECTION, fitted_models
 from railbeam_book.noise_chapter import (
     b5_fit,
+    chain_response,
     damper_predictions,
     shape_comparison,
 )
@@ -58,7 +58,7 @@ def section_tracks() -> dict[str, TrackModel]:
 @lru_cache(maxsize=1)
 def comparisons() -> dict[str, Comparison]:
     """The three comparisons: wheel, track (example and B5, MH and MM), contact filter."""
-    ex, b5 = example_track(), TrackModel(b5_fit().params)
+    ex, b5 = chain_response(example_track()), chain_response(TrackModel(b5_fit().params))
     return {"wheel, example track": wheel_comparison(ex),
             "wheel, B5": wheel_comparison(b5),
             "track example vs MH": track_comparison(ex, "MH"),
@@ -162,7 +162,7 @@ def cnossos_predictions() -> tuple[PredictedEffect, ...]:
     tracks = section_tracks()
     rough = {s: load_rail_roughness(s) for s in tracks}
     return tuple(p for p in predicted_effects(
-        {s: track_response(t, Contact(wheel="cnossos")) for s, t in tracks.items()}, rough)
+        {s: chain_response(t, Contact(wheel="cnossos")) for s, t in tracks.items()}, rough)
         if p.variant == "model")
 
 

@@ -4,33 +4,28 @@ The Niederwangen pass-bys through the microphone model (:mod:`railbeam.noise.pas
 each section's fitted track and roughness, every wheel of the train, the section's boundary
 microphone, the ``full`` interval. Two model variants at the microphone:
 
-* ``"microphone"`` -- the library's variant (``reproduce --json``): the chain's default
-  sources (the ring wheel, the rail as equivalent cylinders);
-* ``"microphone, FE wheel + BEM rail"`` -- the links of issue 25 in the same pass-by model: the
-  rail's power from the 2D BEM of 60E1 in free field (the pass-by model adds the ballast's
-  reflection itself, so the BEM's reflecting plane would count it twice), the wheel's power per
-  unit roughness from the coupled contact with the FE wheel on the section's own track
-  (:func:`railbeam.noise.coupled_track_response`, multipole efficiencies -- an assumption);
-  the rail's and the sleepers' vibration still from the scalar interaction with the ring
-  wheel's receptance (a simplification of this variant).
+* ``"microphone"`` -- the library's variant (``reproduce --json``): the chain's defaults (the
+  FE wheel radiating by its BEM efficiencies, the coupled vertical-lateral contact, the rail's
+  BEM power above the plane at its foot) heard with their BEM patterns (the rail's, the
+  wheel's per family);
+* ``"microphone, first links"`` -- the chain's first links in the same pass-by model: the ring
+  wheel (radial modes only), the vertical contact alone, the rail as the equivalent cylinder
+  with its cos^2 / sin^2 pattern and the wheel as a monopole.
 
 The ballast is reflecting by default; :func:`ground_sensitivity` repeats it absorbing.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from functools import lru_cache
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from railbeam.noise.chain import Radiators, TrackNoiseResponse, track_response
-from railbeam.noise.coupled_chain import coupled_track_response
-from railbeam.noise.effects import PredictedEffect, hybrid_sensitivity
+from railbeam.noise.chain import TrackNoiseResponse, track_response
+from railbeam.noise.effects import PredictedEffect, hybrid_sensitivity, predicted_effects
 from railbeam.noise.excitation import RoughnessSpectrum, load_rail_roughness
-from railbeam.noise.interaction import Contact
 from railbeam.noise.passby import Ground
 from railbeam.noise.passby_trial import (
     AbsoluteComparison,
@@ -48,13 +43,12 @@ from railbeam.noise.trial import (
     load_passbys,
     measured_effects,
 )
-from railbeam.noise.wheel_fe_modes import FEWheel
 from railbeam.track.model import TrackModel
 from railbeam_book import noise_chapter as nc
 from railbeam_book.static_figures import COLOURS
 
 #: the model variants at the microphone (module docstring)
-MIC_VARIANTS = ("microphone", "microphone, FE wheel + BEM rail")
+MIC_VARIANTS = ("microphone", "microphone, first links")
 #: the issue's goals (issue 27)
 GOAL_ABSOLUTE_DBA = 2.0
 GOAL_SHAPE_RMS_DB = 3.0
@@ -80,15 +74,9 @@ def section_tracks() -> dict[str, TrackModel]:
 
 
 @lru_cache(maxsize=1)
-def linked_responses() -> dict[str, TrackNoiseResponse]:
-    """The sections' responses with the BEM rail (free field) and the coupled FE wheel."""
-    out = {}
-    wheel = FEWheel()
-    for s, track in section_tracks().items():
-        bem = track_response(track, radiators=Radiators(rail_model="bem", rail_ground="none"))
-        cpl = coupled_track_response(track, Contact(modal_wheel=wheel), bands=bem.bands)
-        out[s] = dataclasses.replace(bem, wheel_power_per_r2=cpl.wheel_power_per_r2)
-    return out
+def default_responses() -> dict[str, TrackNoiseResponse]:
+    """The sections' responses with the library's default links (the variant "microphone")."""
+    return {s: track_response(track) for s, track in section_tracks().items()}
 
 
 @lru_cache(maxsize=4)
@@ -96,9 +84,13 @@ def levels(variant: str = "microphone", ground: str = "reflecting") -> dict[str,
     """The modelled full-interval band Leq of every section and pass-by."""
     if variant not in MIC_VARIANTS:
         raise ValueError(f"variant must be one of {MIC_VARIANTS}, got {variant!r}")
-    resp = nc.section_responses() if variant == MIC_VARIANTS[0] else linked_responses()
     g = Ground(ground, load_site().sleeper_top_depth_m)
-    return trial_levels(resp, roughness(), ground=g)
+    if variant == MIC_VARIANTS[0]:
+        return trial_levels(default_responses(), roughness(), ground=g)
+    # the first links (nc.section_responses, nc.FIRST_LINKS) heard as they were: the rail's
+    # cos^2 / sin^2 and a monopole wheel
+    return trial_levels(nc.section_responses(), roughness(), ground=g,
+                        rail_directivity="cylinder")
 
 
 def b5_absolute(variant: str = "microphone", ground: str = "reflecting") -> AbsoluteComparison:
@@ -133,7 +125,7 @@ def b5_components_table(train_type: str = "IC") -> pd.DataFrame:
     pb = load_passbys()
     m = pb.train_type == train_type
     cols: dict[str, Any] = {"band [Hz]": np.asarray(EFFECT_BANDS_HZ).astype(int)}
-    for v, tag in zip(MIC_VARIANTS, ("", " (FE+BEM)"), strict=True):
+    for v, tag in zip(MIC_VARIANTS, ("", " (first)"), strict=True):
         lev = levels(v)[REFERENCE]
         keep = np.isin(np.round(lev.band_hz), EFFECT_BANDS_HZ)
         per = {c: (lev.leq_dba(c)[:, keep][m]) for c in lev.leq_db}
@@ -164,16 +156,21 @@ def b5_totals_table() -> pd.DataFrame:
 
 
 def effects_table() -> pd.DataFrame:
-    """Per product x train type: measured and predicted effects [dB(A)] of every variant."""
+    """Per product x train type: measured and predicted effects [dB(A)] of every variant.
+
+    "power" and "hybrid": the sound-power variants of :func:`railbeam.noise.predicted_effects`
+    with the default links (:func:`default_responses`).
+    """
     meas = {(e.section, e.train_type): e for e in measured_effects()}
-    pred = {(p.section, p.train_type, p.variant): p.effect_dba for p in nc.damper_predictions()}
+    pred = {(p.section, p.train_type, p.variant): p.effect_dba
+            for p in predicted_effects(default_responses(), roughness())}
     for v in MIC_VARIANTS:
         pred.update({(p.section, p.train_type, v): p.effect_dba for p in effects(v)})
         pred.update({(p.section, p.train_type, v + ", absorbing"): p.effect_dba
                      for p in effects(v, "absorbing")})
     names = ["model", "hybrid", *MIC_VARIANTS, MIC_VARIANTS[0] + ", absorbing",
              MIC_VARIANTS[1] + ", absorbing"]
-    short = ["power", "hybrid", "mic.", "mic. FE+BEM", "mic. abs.", "mic. FE+BEM abs."]
+    short = ["power", "hybrid", "mic.", "mic. first", "mic. abs.", "mic. first abs."]
     rows = []
     for (s, t), e in meas.items():
         rows.append([f"{s} {e.product}", t, f"{e.effect_dba:.2f} ± {e.std_dba:.2f}",
@@ -195,12 +192,13 @@ def error_table() -> pd.DataFrame:
                         f"{np.sqrt(np.mean((p.band_effect_db - m.band_effect_db) ** 2)):.2f}"]
             rows.append(row)
     return pd.DataFrame(rows, columns=["section", "train", "mic. error", "mic. band rms",
-                                       "FE+BEM error", "FE+BEM band rms"]).astype(object)
+                                       "first links error", "first links band rms"]
+                        ).astype(object)
 
 
 def hybrid_table() -> pd.DataFrame:
     """The hybrid's conclusions for each definition of its scale K (issue 27 point 3)."""
-    sens = hybrid_sensitivity(nc.section_responses(), roughness())
+    sens = hybrid_sensitivity(default_responses(), roughness())
     meas = {f"{e.section} {e.train_type}": e.effect_dba for e in measured_effects()}
     rows = [["measured", *(f"{meas[k]:.2f}" for k in _keys()), "-", "-"]]
     for scale, r in sens.items():
@@ -248,7 +246,7 @@ def plot_microphone() -> Any:
             for v, ls in zip(MIC_VARIANTS, ("--", ":"), strict=True):
                 p = next(p for p in effects(v) if p.section == s and p.train_type == t)
                 b.semilogx(f, p.band_effect_db, ls, color=cols[s],
-                           label=f"{DAMPER_SECTIONS[s]}, {'mic.' if ls == '--' else 'FE+BEM'}")
+                           label=f"{DAMPER_SECTIONS[s]}, {'mic.' if ls == '--' else 'first'}")
         b.axhline(0, color="0.5", lw=0.6)
         b.set_ylabel("B5 minus section [dB]")
         b.set_title(f"({letter}) damper effect per band, {t}")
