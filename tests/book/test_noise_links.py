@@ -73,11 +73,3 @@ def test_checks_meet_the_issue_goals() -> None:
 def test_lateral_force_is_below_the_vertical_one() -> None:
     t = nl.lateral_table()
     assert all(float(x) < 0 for x in t["F_lat / F_vert"])
-
-
-def test_more_modal_damping_means_less_wheel_power() -> None:
-    g = nl.web_damping_grid(thicknesses_mm=(25.0,), damping_factors=(0.3, 3.0))
-    low, high = (float(g.iloc[0][f"damping x{k:g}"]) for k in (0.3, 3.0))
-    assert high < low
-    # the default web's first axial n = 2 mode is the cached one
-    assert float(g.iloc[0]["first axial n=2 [Hz]"]) == pytest.approx(345, abs=5)

@@ -164,7 +164,8 @@ def _effect_band_mask(band_hz: np.ndarray) -> np.ndarray:
 
 def shape_comparison(wheel_roughness_db: float = DEFAULT_WHEEL_ROUGHNESS_DB,
                      method: str = "decay", roughness: RoughnessSpectrum | None = None,
-                     contact: Contact | None = None) -> ShapeComparison:
+                     contact: Contact | None = None,
+                     response: TrackNoiseResponse | None = None) -> ShapeComparison:
     """B5's chain at every pass-by's speed vs the measured A-weighted spectra.
 
     Args:
@@ -172,11 +173,16 @@ def shape_comparison(wheel_roughness_db: float = DEFAULT_WHEEL_ROUGHNESS_DB,
         method: "decay" or "numerical" (:func:`railbeam.noise.track_response`).
         roughness: rail roughness (default :func:`b5_roughness`, all firms and campaigns).
         contact: the contact and wheel (default: the modal wheel of :func:`b5_response`).
+        response: B5's response to use instead (e.g. with the library's default links;
+            ``method`` and ``contact`` are then unused).
     """
     pb = load_passbys()
     rough = b5_roughness() if roughness is None else roughness
-    resp = b5_response(method) if contact is None else chain_response(
-        TrackModel(b5_fit().params), contact, method=method)
+    if response is not None:
+        resp = response
+    else:
+        resp = b5_response(method) if contact is None else chain_response(
+            TrackModel(b5_fit().params), contact, method=method)
     pred = predict(resp, rough, pb.speed_kmh / 3.6, wheel_roughness_db)
     keep = _effect_band_mask(pred.band_hz)
     lev = pred.level_db()[:, keep]

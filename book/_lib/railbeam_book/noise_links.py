@@ -2,19 +2,20 @@
 
 The links of the rolling-noise chain computed from geometry, each beside its check: the
 axisymmetric FE wheel (:mod:`railbeam.noise.wheel_fe`, its cached modes
-``data/wheel_fe_920_modes.csv``), its radiation (:mod:`railbeam.noise.wheel_radiation`, the
-efficiency model an ASSUMPTION), the rail's 2D BEM efficiencies of 60E1
+``data/wheel_fe_920_modes.csv``), its radiation (:mod:`railbeam.noise.wheel_radiation_bem`,
+the axisymmetric BEM; the multipole model of :mod:`railbeam.noise.wheel_radiation` beside
+it), the rail's 2D BEM efficiencies of 60E1
 (:mod:`railbeam.noise.rail_radiation`, cache ``data/rail_radiation_60e1.csv``) against the
 equivalent cylinder, the Hertzian ellipse and its contact filters against CNOSSOS-EU A3
 (:mod:`railbeam.noise.contact`), the coupled vertical-lateral contact
-(:mod:`railbeam.noise.coupled_chain`) on B5's fitted track, and a static control of the wheel's
-web thickness and modal damping (a small grid of FE solves).
+(:mod:`railbeam.noise.coupled_chain`) on B5's fitted track, the wheel against CNOSSOS-EU by
+contact offset, and B5's spectral shape with the first and the default links (the static
+control of the web and the damping is :mod:`railbeam_book.wheel_explorer`).
 """
 
 from __future__ import annotations
 
 import csv
-import dataclasses
 from functools import lru_cache
 from typing import Any
 
@@ -23,14 +24,15 @@ import pandas as pd
 
 from railbeam._data import data_file
 from railbeam.core.decay import third_octave_bands
-from railbeam.noise.chain import Radiators, predict
+from railbeam.noise.chain import Radiators, TrackNoiseResponse, track_response
 from railbeam.noise.cnossos import PER_AXLE_DB, wheel_transfer_db
 from railbeam.noise.contact import filter_comparison, hertz_ellipse
 from railbeam.noise.coupled_chain import CoupledTrackResponse, coupled_track_response
 from railbeam.noise.interaction import Contact
-from railbeam.noise.radiation import C_AIR, a_weighting_db, cylinder_efficiency
+from railbeam.noise.radiation import C_AIR, cylinder_efficiency
 from railbeam.noise.rail_radiation import load_cache
-from railbeam.noise.wheel_fe_modes import FEModeTable, FEWheel, read_modes
+from railbeam.noise.wheel_fe_modes import FEWheel, read_modes
+from railbeam.noise.wheel_modes import WheelModes
 from railbeam.noise.wheel_radiation import WheelRadiator
 from railbeam.track.model import TrackModel
 from railbeam_book import noise_chapter as nc
@@ -127,7 +129,7 @@ def b5_track() -> TrackModel:
 @lru_cache(maxsize=2)
 def coupled_b5(wheel: str = "fe") -> CoupledTrackResponse:
     """The coupled contact on B5 per unit roughness: the FE wheel ("fe") or the ring ("ring")."""
-    contact = Contact(modal_wheel=fe_wheel()) if wheel == "fe" else Contact()
+    contact = Contact(modal_wheel=fe_wheel()) if wheel == "fe" else Contact(wheel="modal")
     return coupled_track_response(b5_track(), contact)
 
 
@@ -277,47 +279,88 @@ def lateral_table(bands_hz: tuple[float, ...] = (250.0, 500.0, 1000.0, 2000.0, 4
                                        "wheel axial / radial"]).astype(object)
 
 
-def _solve_with_web(thickness_m: float, f_max_hz: float) -> FEModeTable:
-    """FE modes with another web thickness (the first element size the mesher accepts)."""
-    from railbeam.noise.wheel_fe_modes import solve_wheel_modes
-    from railbeam.noise.wheel_geometry import load_wheel_geometry
+def offset_table(offsets_mm: tuple[float, ...] = (0.0, 10.0, 20.0, 30.0),
+                 lo_hz: float = 500.0, hi_hz: float = 5000.0) -> pd.DataFrame:
+    """The FE wheel minus CNOSSOS-EU L_H,VEH per band [dB] on B5 for contact offsets [mm].
 
-    g = dataclasses.replace(load_wheel_geometry(), web_thickness_m=thickness_m)
-    err: Exception | None = None
-    for size in (0.01, 0.008, 0.007, 0.009, 0.006):
-        try:
-            return solve_wheel_modes(g, f_max_hz=f_max_hz, element_size_m=size)
-        except ValueError as exc:  # a probe point of the web line outside a coarse mesh
-            err = exc
-    raise RuntimeError(f"no mesh of web thickness {thickness_m} m could be probed: {err}")
-
-
-def web_damping_grid(thicknesses_mm: tuple[float, ...] = (20.0, 25.0, 30.0, 35.0),
-                     damping_factors: tuple[float, ...] = (0.3, 1.0, 3.0),
-                     speed_kmh: float = FILTER_SPEED_KMH) -> pd.DataFrame:
-    """The static control: the wheel's A-weighted power per contact on B5 [dB(A) re 1 pW].
-
-    For each web thickness (an FE solve to 5 kHz) and each factor on every mode's damping
-    ratio: the coupled contact on B5's fitted track, B5's roughness (and the chapter's wheel
-    roughness) at ``speed_kmh``, the wheel's power summed 160 Hz - 5 kHz, A-weighted.
+    The coupled contact (the library's default) with the contact ``offsets_mm`` from the head
+    centre (the default 10 mm among them); the last column the rms over the bands.
     """
-    r5 = nc.b5_response()
-    eff = predict(r5, nc.b5_roughness(), np.array([speed_kmh / 3.6])).roughness_db[0]
     rows = []
-    for th in thicknesses_mm:
-        table = _solve_with_web(th / 1e3, 5000.0)
-        row: dict[str, Any] = {"web [mm]": f"{th:g}",
-                               "first axial n=2 [Hz]": f"{table.first(2, 'axial', 0):.0f}"}
-        for k in damping_factors:
-            t = dataclasses.replace(table, damping_ratio=table.damping_ratio * k)
-            resp = coupled_track_response(b5_track(), Contact(modal_wheel=FEWheel(t)))
-            band = resp.bands.nominal_hz
-            keep = band >= 160 * (1 - 1e-9)
-            w = resp.wheel_power_per_r2 * 1e-12 * 10 ** (np.interp(band, r5.band_hz, eff) / 10)
-            lev = 10 * np.log10(w[keep] / 1e-12) + a_weighting_db(band[keep])
-            row[f"damping x{k:g}"] = f"{10 * np.log10(np.sum(10 ** (lev / 10))):.1f}"
-        rows.append(row)
-    return pd.DataFrame(rows).astype(object)
+    for off in offsets_mm:
+        r = coupled_track_response(b5_track(), Contact(contact_offset_m=off / 1e3))
+        band = r.bands.nominal_hz
+        keep = (band >= lo_hz * (1 - 1e-9)) & (band <= hi_hz * (1 + 1e-9))
+        d = (per_axle_db(r.wheel_power_per_r2) - wheel_transfer_db(band, 920))[keep]
+        rows.append([f"{off:g}", *(f"{x:+.1f}" for x in d),
+                     f"{float(np.sqrt(np.mean(d**2))):.1f}"])
+    cols = ["offset [mm]", *(f"{b:g}" for b in band[keep]), "rms"]
+    return pd.DataFrame(rows, columns=cols).astype(object)
+
+
+@lru_cache(maxsize=1)
+def b5_default_response() -> TrackNoiseResponse:
+    """B5's chain response with the library's default links (FE wheel, BEM rail, coupled)."""
+    return track_response(b5_track())
+
+
+def b5_shape_before_after() -> tuple[pd.DataFrame, float, float]:
+    """B5's spectral shape per band: measured, the first links, the default links.
+
+    Returns:
+        (table, rms of the first links, rms of the default links) [dB]; the table's columns
+        the band, the measured and both modelled mean shapes (dB re the A-weighted total over
+        160 Hz - 5 kHz, mean over the pass-bys) and the dominant component of each.
+    """
+    first = nc.shape_comparison()
+    new = nc.shape_comparison(response=b5_default_response())
+    t = pd.DataFrame({"band [Hz]": first.band_hz.astype(int),
+                      "measured": np.round(first.measured.mean(axis=0), 1),
+                      "first links": np.round(first.predicted.mean(axis=0), 1),
+                      "dominant (first)": first.dominant,
+                      "default links": np.round(new.predicted.mean(axis=0), 1),
+                      "dominant (default)": new.dominant}).astype(object)
+    return t, first.rms_db, new.rms_db
+
+
+def sphere_checks(n_elements: int = 64, ka: tuple[float, ...] = (0.1, 0.3, 1.0, 2.0, 4.0, 7.0,
+                                                                   10.0)) -> dict[str, float]:
+    """The axisymmetric BEM on a sphere: max relative error of sigma against eq. (R2).
+
+    A sphere of radius 1 m (``n_elements`` equal chords pole to pole) whose normal velocity is
+    the spherical harmonic P_l^m(cos theta) cos(m phi), (l, m) = (0, 0), (1, 0), (1, 1), (2, 2),
+    radiates with sigma_l of :func:`railbeam.noise.wheel_radiation.sphere_efficiency` exactly.
+    """
+    from scipy.special import lpmv
+
+    from railbeam.noise import bem_axi
+    from railbeam.noise.wheel_radiation import sphere_efficiency
+
+    t = np.linspace(-np.pi / 2, np.pi / 2, n_elements + 1)
+    v = np.c_[np.cos(t), np.sin(t)]
+    v[[0, -1], 0] = 0.0
+    el = bem_axi.polyline_elements(v, 10.0)
+    cp = bem_axi.default_chief_points(el)
+    mid = el.midpoint
+    k = np.asarray(ka, dtype=float)
+    out = {}
+    for ell, m in ((0, 0), (1, 0), (1, 1), (2, 2)):
+        vn = np.asarray(lpmv(m, ell, mid[:, 1] / np.hypot(*mid.T)))
+        sig = np.array([bem_axi.radiation_efficiency(
+            el, bem_axi.solve_surface_pressure(el, vn, x, m, cp), vn, m) for x in k])
+        out[f"({ell}, {m})"] = float(np.max(np.abs(sig / sphere_efficiency(ell, k) - 1)))
+    return out
+
+
+def bem_efficiency_of(modes: WheelModes, freq_hz: np.ndarray) -> np.ndarray:
+    """The BEM efficiencies for the explorer's wheels (:func:`wheel_bem_cache.matched_efficiency`).
+
+    The cached wheel's own; for another web thickness each mode takes the cached mode's of the
+    same order and family nearest in frequency (an approximation, stated in the chapter).
+    """
+    from railbeam.noise.wheel_bem_cache import matched_efficiency
+
+    return matched_efficiency(np.asarray(freq_hz, float), modes)
 
 
 def checks() -> dict[str, float]:
