@@ -179,7 +179,7 @@ def noise_links_summary() -> dict[str, Any]:
         circumferential), "wheel_fe_vs_3d_max_rel": largest relative difference of the 3D
         quarter wheel's frequencies from the axisymmetric ones (``data/wheel_fe3d_920_modes.csv``),
         "wheel_vs_cnossos_rms_db": rms 500 Hz - 5 kHz of the FE wheel's sound power per unit
-        roughness per axle (coupled contact on B5's fitted track, multipole efficiencies) minus
+        roughness per axle (coupled contact on B5's fitted track, BEM efficiencies) minus
         CNOSSOS-EU L_H,VEH of the 920 mm wheel, "wheel_vs_cnossos_db": the same per band,
         "rail_sigma_circle_max_rel": the rail BEM on a circle against eq. (N8),
         "contact_semi_axes_mm": {"along", "across"} of the default contact's Hertzian ellipse}.
@@ -284,22 +284,26 @@ def rolling_noise_summary() -> dict[str, Any]:
     out["b5_shape_rms_db"] = round(b5.shape_rms_db, 2)
     out["variants"] = {
         "model": "everything modelled: rail (vertical + lateral), sleeper and wheel sound power "
-                 "of each section's fitted track (+ fitted damper) and roughness; the wheel is "
-                 "the modal wheel (rigid mass + radial ring modes, assumed data of a 920 mm "
-                 "wheel; no axial modes)",
+                 "of each section's fitted track (+ fitted damper) and roughness, with the "
+                 "chain's default links: the axisymmetric FE 920 mm wheel (every mode family, "
+                 "radiating by its axisymmetric-BEM efficiencies), the coupled vertical-lateral "
+                 "contact, the rail's power from the 2D BEM of its outline above a rigid plane "
+                 "at its foot",
         "hybrid": "rail + sleeper modelled as in model, the wheel replaced by a component per "
                   "band estimated from B5's measured levels (measured minus modelled rail + "
                   "sleeper, floored 20 dB below the measured band), held fixed for the damper "
                   "sections",
         "model_mass_wheel": "as model with the mass-only wheel (no modes; it radiates only "
-                            "through its rigid translation)",
-        "model_cnossos_wheel": "as model, the wheel interacting as the mass-only wheel but "
+                            "through its rigid translation; the vertical contact alone)",
+        "model_cnossos_wheel": "as model, the wheel interacting as the mass-only wheel (the "
+                               "vertical contact alone) but "
                                "radiating the published CNOSSOS-EU vehicle transfer function "
                                "L_H,VEH of a 920 mm wheel (Directive (EU) 2015/996 Table G-3, "
                                "per axle minus 3 dB per wheel), the same at every section",
         "microphone": "as model, heard at each section's boundary microphone (every wheel of "
                       "the train where the axle detection saw it, near and far rail as decaying "
-                      "line sources with the 60E1 BEM directivity, sleepers, reflecting "
+                      "line sources with the 60E1 BEM directivity, the wheel with its BEM "
+                      "pattern weighted by its mode families' powers, sleepers, reflecting "
                       "ballast, +6 dB board; "
                       "railbeam.noise.passby_trial), Leq over the 'full' interval"}
     out["note"] = ("B5 minus damper section, same pass-by, 'full' interval, positive = quieter "

@@ -26,6 +26,7 @@ import pandas as pd
 from railbeam.noise.chain import TrackNoiseResponse, track_response
 from railbeam.noise.effects import PredictedEffect, hybrid_sensitivity, predicted_effects
 from railbeam.noise.excitation import RoughnessSpectrum, load_rail_roughness
+from railbeam.noise.interaction import Contact
 from railbeam.noise.passby import Ground
 from railbeam.noise.passby_trial import (
     AbsoluteComparison,
@@ -284,3 +285,28 @@ def verdict() -> pd.DataFrame:
 
 def _met(ok: bool) -> str:
     return "yes" if ok else "no"
+
+
+def filter_sensitivity(models: tuple[str, ...] = ("circle", "ellipse", "distributed")
+                       ) -> pd.DataFrame:
+    """The "microphone" variant with each contact filter: B5's errors and the damper effects.
+
+    The contact filter of :func:`railbeam.noise.chain.predict` per ``Contact.filter_model``
+    (the circle of the equivalent radius, the default; the ellipse's along-rail semi-axis; the
+    distributed filter over the ellipse), with the Hertzian ellipse's stiffness for the latter
+    two; every other link the library's default. Nothing is fitted: each row is one model.
+    """
+    rows = []
+    for fm in models:
+        c = Contact() if fm == "circle" else Contact(shape="ellipse", filter_model=fm)
+        resp = {s: track_response(t, c) for s, t in section_tracks().items()}
+        lev = trial_levels(resp, roughness(), ground=Ground("reflecting",
+                                                            load_site().sleeper_top_depth_m))
+        a = absolute_comparison(lev[REFERENCE])
+        eff = {(p.section, p.train_type): p.effect_dba for p in microphone_effects(lev)}
+        rows.append([fm, *(f"{a.by_train_type[t]:+.1f}" for t in TRAIN_TYPES),
+                     f"{a.shape_rms_db:.1f}",
+                     *(f"{eff[(s, t)]:.2f}" for s in DAMPER_SECTIONS for t in TRAIN_TYPES)])
+    cols = ["contact filter", *(f"B5 {t} error" for t in TRAIN_TYPES), "shape rms [dB]",
+            *(f"{DAMPER_SECTIONS[s]} {t}" for s in DAMPER_SECTIONS for t in TRAIN_TYPES)]
+    return pd.DataFrame(rows, columns=cols).astype(object)
