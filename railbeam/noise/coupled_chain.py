@@ -62,15 +62,33 @@ def default_wheel_modes(contact: Contact, radiator: WheelRadiator | None = None)
     return from_modal_wheel(wm) if isinstance(wm, ModalWheel) else wm.wheel_modes(radiator)
 
 
-def fine_interaction(track: TrackModel, contact: Contact, wheel: WheelModes, freq_hz: np.ndarray,
-                     fine_hz: np.ndarray, lateral: str = "mindlin",
-                     speed_m_s: float | None = None) -> CoupledInteraction:
-    """Eqs. (I1)-(I2) on the fine grid ``fine_hz``, the rail's receptances solved at ``freq_hz``.
+@dataclass(frozen=True)
+class RailSide:
+    """What the coupled interaction needs and the wheel does not change, on the fine grid.
 
-    The rail's 2 x 2 receptance at the contact and its head-side lateral row are solved at
-    ``freq_hz`` and interpolated (real and imaginary parts, linear in log f) onto ``fine_hz``,
-    where the wheel's sharp modes are resolved; the normal spring is the contact's own (eq. N6
-    on the circle or E5 on the ellipse, per ``contact.shape``), the lateral one per ``lateral``.
+    freq_hz : (nf,) the interaction's frequencies [Hz]
+    alpha_rail : (nf, 2, 2) the rail's receptance at the contact [[vv, vl], [lv, ll]] [m/N]
+    alpha_head : (nf, 2) the lateral receptance at the head side per vertical / lateral force
+    contact_stiffness : (nf, 2, 2) the contact springs [N/m] (eqs. N6 or E5, and I3)
+    """
+
+    freq_hz: np.ndarray
+    alpha_rail: np.ndarray
+    alpha_head: np.ndarray
+    contact_stiffness: np.ndarray
+
+
+def rail_side(track: TrackModel, contact: Contact, freq_hz: np.ndarray, fine_hz: np.ndarray,
+              lateral: str = "mindlin", speed_m_s: float | None = None) -> RailSide:
+    """The rail's receptances and the contact springs on the fine grid ``fine_hz``.
+
+    The rail's 2 x 2 receptance at the contact and its head-side lateral row
+    (:func:`railbeam.noise.interaction2.rail_receptance_matrix`) are solved at ``freq_hz`` and
+    interpolated (real and imaginary parts, linear in log f) onto ``fine_hz``, where the wheel's
+    sharp modes are resolved; the normal spring is the contact's own (eq. N6 on the circle or
+    E5 on the ellipse, per ``contact.shape``), the lateral one per ``lateral``
+    (:func:`railbeam.noise.interaction2.contact_stiffness_matrix`; ``speed_m_s`` for "creep").
+    Computed once, it serves any number of wheels (:func:`wheel_interaction`).
     """
     ar, head = rail_receptance_matrix(track, freq_hz, contact)
     ff = np.asarray(fine_hz, dtype=float)
@@ -79,7 +97,24 @@ def fine_interaction(track: TrackModel, contact: Contact, wheel: WheelModes, fre
     headf = np.stack([_interp_complex(ff, freq_hz, head[:, j]) for j in range(2)], axis=-1)
     kc = contact_stiffness_matrix(contact.ellipse, lateral, ff, speed_m_s).astype(complex)
     kc[..., 0, 0] = contact.stiffness_n_per_m  # eq. N6 (circle) or E5 (ellipse)
-    return coupled_interaction(arf, wheel.receptance_matrix(ff), kc, ff, headf)
+    return RailSide(ff, arf, headf, kc)
+
+
+def wheel_interaction(rail: RailSide, wheel: WheelModes) -> CoupledInteraction:
+    """Eqs. (I1)-(I2) of ``wheel`` on the rail side ``rail`` (:func:`rail_side`)."""
+    return coupled_interaction(rail.alpha_rail, wheel.receptance_matrix(rail.freq_hz),
+                               rail.contact_stiffness, rail.freq_hz, rail.alpha_head)
+
+
+def fine_interaction(track: TrackModel, contact: Contact, wheel: WheelModes, freq_hz: np.ndarray,
+                     fine_hz: np.ndarray, lateral: str = "mindlin",
+                     speed_m_s: float | None = None) -> CoupledInteraction:
+    """Eqs. (I1)-(I2) on the fine grid ``fine_hz``, the rail's receptances solved at ``freq_hz``.
+
+    :func:`wheel_interaction` on :func:`rail_side` (see there).
+    """
+    return wheel_interaction(rail_side(track, contact, freq_hz, fine_hz, lateral, speed_m_s),
+                             wheel)
 
 
 def coupled_track_response(track: TrackModel, contact: Contact | None = None,

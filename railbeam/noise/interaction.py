@@ -37,13 +37,14 @@ track, so it does not change with the track modelled here).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from railbeam._validate import positive
-from railbeam.core.points import SectionPoint, head_top_point, load_position
+from railbeam.core.points import Direction, SectionPoint, head_top_point, load_position
 from railbeam.noise.contact import FILTER_MODELS, HertzEllipse, hertz_ellipse
 from railbeam.noise.wheel import WHEEL_OPTIONS, ModalWheel
 from railbeam.track.model import TrackModel
@@ -224,14 +225,56 @@ def sleeper_transfer(track: TrackModel, freq_hz: np.ndarray) -> np.ndarray:
     return np.asarray(kp / (kp + kb - w**2 * p.sleeper_mass))
 
 
+#: the rail's receptance at the contact's frequencies: (force direction, response point,
+#: response direction, distances x [m] along the rail) -> (nf, nx) [m/N]
+RailReceptance = Callable[[Direction, SectionPoint, Direction, np.ndarray], np.ndarray]
+
+
+def rail_solution(track: TrackModel, freq_hz: np.ndarray, contact: Contact
+                  ) -> tuple[SectionPoint, SectionPoint, RailReceptance]:
+    """One wave solution of the 7-DOF rail for receptances from the contact (the shared preamble).
+
+    The contact point (:meth:`Contact.contact_point`), the head side (Fig. 1 position 2) and a
+    receptance function on one wave solution: the smeared track's waves, or on discrete
+    supports (``track.support == "discrete"``) the periodic solution with the force at
+    ``track.force_at`` in the span (the wheel's position in the span is not averaged over).
+    Used by :func:`rail_receptances` and
+    :func:`railbeam.noise.interaction2.rail_receptance_matrix`.
+
+    Raises:
+        ValueError: a Timoshenko track (no vertical-lateral cross coupling).
+    """
+    if track.kind != "beam":
+        raise ValueError("track must be a 7-DOF TrackModel(kind='beam') (a Timoshenko beam has "
+                         f"no vertical-lateral cross receptance), got kind={track.kind!r}")
+    f = np.asarray(freq_hz, dtype=float)
+    c = contact.contact_point(track)
+    p2 = load_position(2, track.section)
+    if track.support == "discrete":
+        dt = track.tracks["vertical"]
+        sol = dt.solve(f)
+
+        def rec(fd: Direction, rp: SectionPoint, rd: Direction, x: np.ndarray) -> np.ndarray:
+            return np.asarray(dt.receptance(f, c, fd, rp, rd, x=x, force_at=track.force_at,
+                                            solution=sol))
+    else:
+        m = track.models["vertical"]
+        ws = m.waves(f)
+
+        def rec(fd: Direction, rp: SectionPoint, rd: Direction, x: np.ndarray) -> np.ndarray:
+            return np.asarray(m.receptance(f, c, fd, rp, rd, x=x, waves=ws))
+    return c, p2, rec
+
+
 def rail_receptances(track: TrackModel, freq_hz: np.ndarray, contact: Contact,
                      x_m: np.ndarray | None = None) -> RailReceptances:
     """Vertical point and lateral cross receptances of the 7-DOF rail at the contact.
 
-    One wave solution serves both responses (and the transfer responses at ``x_m``). On discrete
-    supports (``track.support == "discrete"``, :class:`railbeam.DiscreteTrack`, e.g. with a
-    lumped damper element per bay) the contact sits at ``track.force_at`` in the span (default
-    mid-span): the wheel's position in the span is not averaged over.
+    One wave solution serves both responses (and the transfer responses at ``x_m``;
+    :func:`rail_solution`). On discrete supports (``track.support == "discrete"``,
+    :class:`railbeam.DiscreteTrack`, e.g. with a lumped damper element per bay) the contact sits
+    at ``track.force_at`` in the span (default mid-span): the wheel's position in the span is
+    not averaged over.
 
     Args:
         track: a 7-DOF ``TrackModel(kind="beam")``, smeared or discrete supports.
@@ -245,24 +288,11 @@ def rail_receptances(track: TrackModel, freq_hz: np.ndarray, contact: Contact,
     Raises:
         ValueError: a Timoshenko track (no vertical-lateral cross coupling).
     """
-    if track.kind != "beam":
-        raise ValueError("track must be a 7-DOF TrackModel(kind='beam') (a Timoshenko beam has "
-                         f"no vertical-lateral cross receptance), got kind={track.kind!r}")
+    c, p2, rec = rail_solution(track, freq_hz, contact)
     f = np.asarray(freq_hz, dtype=float)
-    c = contact.contact_point(track)
-    p2 = load_position(2, track.section)
     xs = np.array([0.0]) if x_m is None else np.concatenate([[0.0], np.asarray(x_m, float)])
-    if track.support == "discrete":
-        dt = track.tracks["vertical"]
-        sol = dt.solve(f)
-        av = dt.receptance(f, c, "vertical", x=xs, force_at=track.force_at, solution=sol)
-        al = dt.receptance(f, c, "vertical", p2, "lateral", x=xs, force_at=track.force_at,
-                           solution=sol)
-    else:
-        m = track.models["vertical"]
-        ws = m.waves(f)
-        av = m.receptance(f, c, "vertical", x=xs, waves=ws)
-        al = m.receptance(f, c, "vertical", p2, "lateral", x=xs, waves=ws)
+    av = rec("vertical", c, "vertical", xs)
+    al = rec("vertical", p2, "lateral", xs)
     return RailReceptances(f, av[:, 0], al[:, 0], sleeper_transfer(track, f),
                            None if x_m is None else xs[1:],
                            None if x_m is None else av[:, 1:],

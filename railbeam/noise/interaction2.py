@@ -50,9 +50,8 @@ from typing import Literal
 
 import numpy as np
 
-from railbeam.core.points import SectionPoint, load_position
 from railbeam.noise.contact import STEEL_E, STEEL_NU, HertzEllipse
-from railbeam.noise.interaction import Contact
+from railbeam.noise.interaction import Contact, rail_solution
 from railbeam.track.model import TrackModel
 
 LATERAL_CONTACT_OPTIONS = ("mindlin", "creep", "rigid", "free")
@@ -177,8 +176,9 @@ def rail_receptance_matrix(track: TrackModel, freq_hz: np.ndarray, contact: Cont
     The contact is the head-top point at the lateral offset z_c of ``contact``
     (:meth:`railbeam.noise.interaction.Contact.contact_point`): vertical and lateral forces
     there, vertical and lateral responses there, and the lateral response at position 2 (the
-    head side) for both forces. One wave solution serves all. Discrete supports as in
-    :func:`railbeam.noise.interaction.rail_receptances` (the contact at ``track.force_at``).
+    head side) for both forces. One wave solution serves all
+    (:func:`railbeam.noise.interaction.rail_solution`; on discrete supports the contact at
+    ``track.force_at``).
 
     Args:
         track: a 7-DOF ``TrackModel(kind="beam")``.
@@ -192,30 +192,14 @@ def rail_receptance_matrix(track: TrackModel, freq_hz: np.ndarray, contact: Cont
     Raises:
         ValueError: a Timoshenko track (no vertical-lateral coupling).
     """
-    if track.kind != "beam":
-        raise ValueError("track must be a 7-DOF TrackModel(kind='beam'), got kind="
-                         f"{track.kind!r}")
+    c, p2, rec = rail_solution(track, freq_hz, contact)
     f = np.asarray(freq_hz, dtype=float)
-    c = contact.contact_point(track)
-    p2 = load_position(2, track.section)
+    x0 = np.array([0.0])
     dirs: tuple[Direction, Direction] = ("vertical", "lateral")
     out = np.zeros((f.size, 2, 2), dtype=complex)
     head = np.zeros((f.size, 2), dtype=complex)
-    if track.support == "discrete":
-        dt = track.tracks["vertical"]
-        sol = dt.solve(f)
-
-        def rec(fd: Direction, rp: SectionPoint, rd: Direction) -> np.ndarray:
-            return np.asarray(dt.receptance(f, c, fd, rp, rd, x=np.array([0.0]),
-                                            force_at=track.force_at, solution=sol))[:, 0]
-    else:
-        m = track.models["vertical"]
-        ws = m.waves(f)
-
-        def rec(fd: Direction, rp: SectionPoint, rd: Direction) -> np.ndarray:
-            return np.asarray(m.receptance(f, c, fd, rp, rd, x=np.array([0.0]), waves=ws))[:, 0]
     for j, fd in enumerate(dirs):
         for i, rd in enumerate(dirs):
-            out[:, i, j] = rec(fd, c, rd)
-        head[:, j] = rec(fd, p2, "lateral")
+            out[:, i, j] = rec(fd, c, rd, x0)[:, 0]
+        head[:, j] = rec(fd, p2, "lateral", x0)[:, 0]
     return out, head

@@ -4,8 +4,9 @@
   total and by family, equals the library's chain (:func:`coupled_track_response` with the FE
   wheel, B5's roughness from :func:`predict`, the A-weighting), evaluated here without the
   explorer's code;
-* an ``efficiency_of`` twice the radiator's model raises every modal family by 10 lg 2 dB and
-  leaves the rigid-body term (which keeps the model's efficiency) as it was;
+* an ``efficiency_of`` twice the radiator's model raises every modal family by 10 lg 2 dB over
+  the radiator's model itself and leaves the rigid-body term (which keeps the model's
+  efficiency) as it was;
 * more damping, less power; bad inputs are refused.
 """
 
@@ -67,16 +68,17 @@ def test_default_wheel_equals_the_library_chain(small: object, factor: float) ->
     assert small.meta["first_axial_n2_hz"][0] == read_modes().first(2, "axial", 0)  # type: ignore
 
 
-def test_efficiency_of_is_used_per_mode(small: object) -> None:
+def test_efficiency_of_is_used_per_mode() -> None:
     rad = WheelRadiator()
 
-    def twice(wm: WheelModes, f: np.ndarray) -> np.ndarray:
-        return 2 * np.stack([rad.efficiency(fam, int(n), f)
-                             for fam, n in zip(wm.family, wm.n, strict=True)], axis=1)
+    def once(wm: WheelModes, f: np.ndarray) -> np.ndarray:
+        return np.stack([rad.efficiency(fam, int(n), f)
+                         for fam, n in zip(wm.family, wm.n, strict=True)], axis=1)
 
-    doubled = wheel_explorer(**GRID, efficiency_of=twice)
+    model = wheel_explorer(**GRID, efficiency_of=once)
+    doubled = wheel_explorer(**GRID, efficiency_of=lambda wm, f: 2 * once(wm, f))
     for th in GRID["thicknesses_mm"]:
-        a = small.curves(web_mm=th, damping_factor=3.0)  # type: ignore[attr-defined]
+        a = model.curves(web_mm=th, damping_factor=3.0)
         b = doubled.curves(web_mm=th, damping_factor=3.0)
         for fam in ("axial-0", "axial-1", "radial"):
             np.testing.assert_allclose(b[f"0:{fam}"] - a[f"0:{fam}"], 10 * np.log10(2),

@@ -118,15 +118,11 @@ def test_efficiency_interface_and_power() -> None:
         R.bem_efficiency(np.array([-1.0]), wm)
 
 
-def test_chain_wrapper_reproduces_the_chain_with_the_model_efficiencies() -> None:
+def test_bem_power_with_the_model_efficiencies_is_the_model_power() -> None:
     """With the multipole sigma put in the cache's place (modes and rigid bodies, normalised as
-    ``wheel_sound_power``'s), the wrapper gives ``coupled_track_response``'s wheel power."""
-    from railbeam.noise.coupled_chain import coupled_track_response
-    from railbeam.noise.effects import load_section_tracks
-    from railbeam.noise.interaction import Contact
-    from railbeam.noise.wheel_bem_chain import wheel_power_per_roughness_bem
+    ``wheel_sound_power``'s), the BEM power (the FE wheel's default radiation in the chain) is
+    the multipole model's eq. (R1), at the cache's frequencies and between them."""
     from railbeam.noise.wheel_radiation import WheelRadiator
-    from railbeam.track.model import TrackModel
 
     wm, rad = FEWheel().wheel_modes(), WheelRadiator()
     f = R.default_freq_grid_hz()
@@ -134,10 +130,14 @@ def test_chain_wrapper_reproduces_the_chain_with_the_model_efficiencies() -> Non
                                                                      strict=True)], axis=1)
     rig = np.stack([rad.efficiency("radial", 1, f), rad.efficiency("axial-0", 0, f)], axis=1)
     model = R.WheelBEMRadiation(f, wm.n, wm.family, wm.freq_hz, sig, rig)
-    track = TrackModel(load_section_tracks()["B5"])
-    _, ours, _ = wheel_power_per_roughness_bem(track, radiation=model, wheel_points_per_band=40)
-    ref = coupled_track_response(track, Contact(modal_wheel=FEWheel()), wheel_points_per_band=40)
-    np.testing.assert_allclose(10 * np.log10(ours / ref.wheel_power_per_r2), 0.0, atol=0.02)
+    rng = np.random.default_rng(3)
+    for ff, tol in ((f, 1e-9), (np.geomspace(f[0], f[-1], 700), 0.1)):
+        g = rng.normal(size=(ff.size, 2)) + 1j * rng.normal(size=(ff.size, 2))
+        ours = R.wheel_sound_power_bem(wm, ff, g, radiation=model)
+        ref = wheel_sound_power(wm, ff, g)
+        np.testing.assert_allclose(10 * np.log10(ours.total / ref.total), 0.0, atol=tol)
+        np.testing.assert_allclose(10 * np.log10(ours.by_family["rigid"]
+                                                 / ref.by_family["rigid"]), 0.0, atol=tol)
 
 
 @pytest.mark.parametrize(("freq_hz", "n", "tol", "power_tol"),

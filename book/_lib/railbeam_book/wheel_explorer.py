@@ -17,12 +17,19 @@ roughness do not depend on the wheel: they are computed once per build and the i
 (eqs. I1-I2) and eq. (R1) are evaluated per grid point with the same functions as
 :func:`railbeam.noise.coupled_chain.coupled_track_response` (a test checks the two agree).
 
-Radiation efficiencies: by default the multipole model of
-:class:`railbeam.noise.wheel_radiation.WheelRadiator`; ``efficiency_of(wheel_modes, freq_hz)``
--> (nf, n_modes) replaces it per mode (e.g. a boundary-element solution), called once per
-thickness with the thickness's :class:`railbeam.noise.wheel_modes.WheelModes` (damping factor
-1: the efficiency does not depend on the damping) and the interaction's frequencies; the
-rigid-body terms keep the model's.
+The rail side is :func:`railbeam.noise.coupled_chain.rail_side` (lateral "mindlin", the chain's
+six rail frequencies and, by default, its 1600 interaction frequencies per band), the
+interaction :func:`railbeam.noise.coupled_chain.wheel_interaction`.
+
+Radiation efficiencies: by default the FE wheel's own, as in the chain
+(:meth:`railbeam.noise.wheel_fe_modes.FEWheel.radiated_power`: the BEM efficiencies; for another
+thickness or damping each mode takes the nearest cached mode's of its order and family,
+:func:`railbeam.noise.wheel_radiation_bem.matched_efficiency`); ``efficiency_of(wheel_modes,
+freq_hz)`` -> (nf, n_modes) replaces them per mode in eq. (R1) of
+:func:`railbeam.noise.wheel_radiation.wheel_sound_power`, called once per thickness with the
+thickness's :class:`railbeam.noise.wheel_modes.WheelModes` (damping factor 1: the efficiency
+does not depend on the damping) and the interaction's frequencies; the rigid-body terms then
+take the multipole model's.
 
     from railbeam_book.wheel_explorer import wheel_explorer
     wheel_explorer()    # in a notebook cell: the figure HTML (book pages only)
@@ -33,19 +40,14 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
-from railbeam.core.decay import ThirdOctaveBands, third_octave_bands
+from railbeam.core.decay import third_octave_bands
 from railbeam.noise.chain import predict
+from railbeam.noise.coupled_chain import RailSide, rail_side, wheel_interaction
 from railbeam.noise.interaction import Contact
-from railbeam.noise.interaction2 import (
-    contact_stiffness_matrix,
-    coupled_interaction,
-    rail_receptance_matrix,
-)
 from railbeam.noise.radiation import a_weighting_db
 from railbeam.noise.wheel_fe_modes import FEModeTable, FEWheel, read_modes, solve_wheel_modes
 from railbeam.noise.wheel_geometry import load_wheel_geometry
@@ -97,47 +99,20 @@ def b5_roughness_db(bands_hz: np.ndarray, speed_kmh: float = SPEED_KMH) -> np.nd
     return np.asarray(np.interp(bands_hz, r5.band_hz, eff))
 
 
-@dataclass(frozen=True)
-class _RailSide:
-    """What does not depend on the wheel: frequencies, rail receptances, contact springs."""
+def _power_by_family(rail: RailSide, wheel: FEWheel, efficiency: np.ndarray | None,
+                     per_band: int) -> dict[str, np.ndarray]:
+    """Band means of the wheel's power per unit roughness [W/m^2]: "total" and by family.
 
-    bands: ThirdOctaveBands
-    freq_hz: np.ndarray          # (nb * n,) the interaction's frequencies
-    points_per_band: int
-    alpha_rail: np.ndarray       # (nf, 2, 2)
-    alpha_head: np.ndarray       # (nf, 2)
-    contact_stiffness: np.ndarray  # (nf, 2, 2)
-
-
-def _interp_complex(f_new: np.ndarray, f: np.ndarray, y: np.ndarray) -> np.ndarray:
-    lf, ln = np.log(f), np.log(f_new)
-    return np.asarray(np.interp(ln, lf, y.real) + 1j * np.interp(ln, lf, y.imag))
-
-
-def _rail_side(track: TrackModel, contact: Contact, bands: ThirdOctaveBands,
-               points_per_band: int = 6, wheel_points_per_band: int = 400) -> _RailSide:
-    """As :func:`railbeam.noise.coupled_chain.coupled_track_response` (lateral "mindlin")."""
-    f = bands.sample(points_per_band).ravel()
-    ar, head = rail_receptance_matrix(track, f, contact)
-    ff = bands.sample(wheel_points_per_band).ravel()
-    arf = np.stack([np.stack([_interp_complex(ff, f, ar[:, i, j]) for j in range(2)], axis=-1)
-                    for i in range(2)], axis=1)
-    headf = np.stack([_interp_complex(ff, f, head[:, j]) for j in range(2)], axis=-1)
-    kc = contact_stiffness_matrix(contact.ellipse, "mindlin", ff, None).astype(complex)
-    kc[..., 0, 0] = contact.stiffness_n_per_m
-    return _RailSide(bands, ff, wheel_points_per_band, arf, headf, kc)
-
-
-def _power_by_family(rail: _RailSide, wm: WheelModes, efficiency: np.ndarray | None
-                     ) -> dict[str, np.ndarray]:
-    """Band means of the wheel's power per unit roughness [W/m^2]: "total" and by family."""
-    out = coupled_interaction(rail.alpha_rail, wm.receptance_matrix(rail.freq_hz),
-                              rail.contact_stiffness, rail.freq_hz, rail.alpha_head)
-    power = wheel_sound_power(wm, rail.freq_hz, -out.force, efficiency=efficiency)
-    n = rail.points_per_band
+    ``efficiency`` None: the FE wheel's own radiation (:meth:`FEWheel.radiated_power`, the
+    chain's); else eq. (R1) with these modal efficiencies (the rigid-body terms the model's).
+    """
+    wm = wheel.wheel_modes()
+    out = wheel_interaction(rail, wm)
+    power = (wheel.radiated_power(rail.freq_hz, -out.force) if efficiency is None
+             else wheel_sound_power(wm, rail.freq_hz, -out.force, efficiency=efficiency))
 
     def mean(x: np.ndarray) -> np.ndarray:
-        return np.asarray(np.asarray(x, float).reshape(-1, n).mean(axis=1))
+        return np.asarray(np.asarray(x, float).reshape(-1, per_band).mean(axis=1))
 
     return {"total": mean(power.total), **{k: mean(v) for k, v in power.by_family.items()}}
 
@@ -158,7 +133,7 @@ def wheel_explorer(thicknesses_mm: Sequence[float] = WEB_THICKNESSES_MM,
                    damping_factors: Sequence[float] = DAMPING_FACTORS,
                    speed_kmh: float = SPEED_KMH, efficiency_of: EfficiencyOf | None = None,
                    f_min_hz: float = 160.0, f_max_hz: float = 5000.0,
-                   wheel_points_per_band: int = 400) -> StaticExplorer:
+                   wheel_points_per_band: int = 1600) -> StaticExplorer:
     """The static control of chapter 13: web thickness x modal damping -> the wheel's power.
 
     Args:
@@ -168,7 +143,8 @@ def wheel_explorer(thicknesses_mm: Sequence[float] = WEB_THICKNESSES_MM,
         efficiency_of: optional per-mode radiation efficiencies (see the module).
         f_min_hz: the lowest band's centre [Hz].
         f_max_hz: the highest band's centre [Hz].
-        wheel_points_per_band: frequencies per band of the interaction.
+        wheel_points_per_band: frequencies per band of the interaction (the chain's 1600 by
+            default: :func:`railbeam.noise.coupled_chain.coupled_track_response`).
 
     Returns:
         :class:`StaticExplorer` "wheel" with values (thickness, factor, trace, band) [dB(A) re
@@ -191,8 +167,8 @@ def wheel_explorer(thicknesses_mm: Sequence[float] = WEB_THICKNESSES_MM,
     fc = bands.nominal_hz
     rough = b5_roughness_db(fc, speed_kmh)
     track = TrackModel(nc.b5_fit().params)
-    rail = _rail_side(track, Contact(modal_wheel=FEWheel()), bands,
-                      wheel_points_per_band=wheel_points_per_band)
+    rail = rail_side(track, Contact(modal_wheel=FEWheel()), bands.sample(6).ravel(),
+                     bands.sample(wheel_points_per_band).ravel())
     names = ("total", *FAMILY_TRACES)
     values = np.full((len(th), len(kf), len(names), fc.size), np.nan)
     first_n2 = []
@@ -203,9 +179,8 @@ def wheel_explorer(thicknesses_mm: Sequence[float] = WEB_THICKNESSES_MM,
         if efficiency_of is not None:
             eff = np.asarray(efficiency_of(FEWheel(table).wheel_modes(), rail.freq_hz), float)
         for j, k in enumerate(kf):
-            wm = FEWheel(dataclasses.replace(table, damping_ratio=table.damping_ratio * k)
-                         ).wheel_modes()
-            p = _power_by_family(rail, wm, eff)
+            wheel = FEWheel(dataclasses.replace(table, damping_ratio=table.damping_ratio * k))
+            p = _power_by_family(rail, wheel, eff, wheel_points_per_band)
             for m, name in enumerate(names):
                 if name in p:
                     values[i, j, m] = wheel_power_levels(p[name], rough, fc)
