@@ -45,9 +45,9 @@ from pathlib import Path
 
 import numpy as np
 
+import railbeam.noise.bem_axi as bem_axi
 from railbeam._data import data_file
 from railbeam.core.decay import third_octave_bands
-from railbeam.noise import bem_axi
 from railbeam.noise.radiation import C_AIR, RHO_AIR
 from railbeam.noise.wheel_fe import AxisymmetricModel, theta_weight, wheel_model
 from railbeam.noise.wheel_fe_modes import FEWheel
