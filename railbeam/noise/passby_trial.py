@@ -87,7 +87,7 @@ def site_sources(response: TrackNoiseResponse, site: Site | None = None,
     wheel = response.contact.wheel_model
     if wheel_directivity == "bem" and by_family is not None and isinstance(wheel, FEWheel) \
             and wheel.radiation == "bem":
-        from railbeam.noise.wheel_radiation_bem import wheel_directivity_table
+        from railbeam.noise.wheel_bem_cache import wheel_directivity_table
 
         tables = {"wheel": wheel_directivity_table(by_family, response.band_hz)}
     return default_sources(s.rail_source_depth_m, s.sleeper_top_depth_m,

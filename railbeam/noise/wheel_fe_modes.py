@@ -345,7 +345,7 @@ class FEWheel:
 
         f = np.asarray(freq_hz, dtype=float)
         if self.radiation == "bem":
-            from railbeam.noise.wheel_radiation_bem import wheel_sound_power_bem
+            from railbeam.noise.wheel_bem_cache import wheel_sound_power_bem
 
             return wheel_sound_power_bem(self._wheel_modes, f, force_on_wheel)
         return wheel_sound_power(self._wheel_modes, f, force_on_wheel,
