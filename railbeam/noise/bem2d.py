@@ -54,11 +54,12 @@ _INV_2PI = 1.0 / (2.0 * np.pi)
 
 
 @dataclass(frozen=True)
-class Elements:
-    """Straight boundary elements: start points ``a`` and end points ``b`` (n, 2) [m].
+class StraightElements:
+    """Straight elements in a plane: start points ``a`` and end points ``b`` (n, 2) [m].
 
     The body lies to the left of a -> b (a counter-clockwise outline), so the outward normal
-    is the tangent turned clockwise.
+    is the tangent turned clockwise. The common part of the 2D BEM's :class:`Elements` (x, y)
+    and the axisymmetric BEM's generator (:class:`railbeam.noise.bem_axi.AxiElements`, (r, z)).
     """
 
     a: np.ndarray
@@ -101,6 +102,11 @@ class Elements:
         """Unit outward normals (into the air), (n, 2)."""
         t = self.tangent
         return np.stack([t[:, 1], -t[:, 0]], axis=1)
+
+
+@dataclass(frozen=True)
+class Elements(StraightElements):
+    """Straight boundary elements of the 2D BEM in (x, y) (see :class:`StraightElements`)."""
 
     def mirrored(self, plane_y: float) -> Elements:
         """The image elements in the plane y = ``plane_y`` (order kept outward-consistent)."""

@@ -61,6 +61,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.special import jv, jvp
 
+from railbeam.noise.bem2d import StraightElements
 from railbeam.noise.bem2d import chief_points as _chief_points_2d
 from railbeam.noise.radiation import C_AIR, RHO_AIR
 
@@ -88,45 +89,18 @@ def _gauss01(m: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 @dataclass(frozen=True)
-class AxiElements:
-    """Straight elements of a generator in (r, z) [m]: starts ``a`` and ends ``b`` (N, 2)."""
+class AxiElements(StraightElements):
+    """Straight elements of a generator in (r, z) [m]: starts ``a`` and ends ``b`` (N, 2).
 
-    a: np.ndarray
-    b: np.ndarray
+    :class:`railbeam.noise.bem2d.StraightElements` (lengths, midpoints, outward normals
+    (n_r, n_z): the body on the left of a -> b) with r >= 0 and the ring measures.
+    """
 
     def __post_init__(self) -> None:
-        """Check shapes, finiteness, r >= 0 and positive lengths."""
-        a, b = np.asarray(self.a, float), np.asarray(self.b, float)
-        if a.ndim != 2 or a.shape[1] != 2 or a.shape != b.shape or len(a) == 0:
-            raise ValueError(f"elements need (N, 2) start and end points, got {a.shape}, {b.shape}")
-        if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
-            raise ValueError("element end points must be finite")
-        if np.any(a[:, 0] < 0) or np.any(b[:, 0] < 0):
+        """Check shapes, finiteness and positive lengths, then r >= 0."""
+        super().__post_init__()
+        if np.any(self.a[:, 0] < 0) or np.any(self.b[:, 0] < 0):
             raise ValueError("element end points must have r >= 0")
-        if np.any(np.hypot(*(b - a).T) <= 0):
-            raise ValueError("elements must have a positive length")
-        object.__setattr__(self, "a", a)
-        object.__setattr__(self, "b", b)
-
-    def __len__(self) -> int:
-        """The number of elements."""
-        return len(self.a)
-
-    @property
-    def length(self) -> np.ndarray:
-        """Element lengths L [m], (N,)."""
-        return np.asarray(np.hypot(*(self.b - self.a).T))
-
-    @property
-    def midpoint(self) -> np.ndarray:
-        """Collocation points (r, z) [m], (N, 2)."""
-        return 0.5 * (self.a + self.b)
-
-    @property
-    def normal(self) -> np.ndarray:
-        """Unit outward normals (n_r, n_z), (N, 2)."""
-        t = (self.b - self.a) / self.length[:, None]
-        return np.stack([t[:, 1], -t[:, 0]], axis=1)
 
     @property
     def ring_measure(self) -> np.ndarray:
