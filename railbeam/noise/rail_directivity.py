@@ -45,7 +45,6 @@ The 3D directivity of the pass-by's rail elements built from it is
 
 from __future__ import annotations
 
-import argparse
 import csv
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -66,6 +65,7 @@ from railbeam.noise.rail_radiation import (
     Ground,
     _check,
     cache_frequencies,
+    cache_main,
     outline_vertices_m,
     rail_mesh,
 )
@@ -313,14 +313,8 @@ def power_check_max_rel(outline: Any = "60E1",
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m railbeam.noise.rail_directivity --out FILE``: write the cache."""
-    ap = argparse.ArgumentParser(description="2D BEM far-field directivity of a rail's "
-                                 "rigid-body motions (free field and above a reflecting plane)")
-    ap.add_argument("--out", required=True, help="CSV file to write")
-    ap.add_argument("--rail", default="60E1", help="library rail (default 60E1)")
-    ap.add_argument("--points-per-band", type=int, default=5)
-    args = ap.parse_args(argv)
-    print(write_cache(args.out, args.rail, args.points_per_band))
-    return 0
+    return cache_main(argv, "2D BEM far-field directivity of a rail's rigid-body motions (free "
+                      "field and above a reflecting plane)", write_cache)
 
 
 if __name__ == "__main__":
