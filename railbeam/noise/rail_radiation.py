@@ -335,10 +335,6 @@ def main(argv: Sequence[str] | None = None) -> int:
                       "reflecting plane)", write_cache)
 
 
-if __name__ == "__main__":
-    raise SystemExit(main())
-
-
 def rail_power_per_m_at(freq_hz: npt.ArrayLike, direction: Direction,
                         ground: Ground = "reflecting", rail: Any = "60E1") -> np.ndarray:
     """W' / <U^2> (R3) at any frequencies: 60E1 from the cache, any other rail solved afresh.
@@ -366,7 +362,7 @@ def rail_power_per_m_at(freq_hz: npt.ArrayLike, direction: Direction,
     if ground not in ("none", "reflecting"):
         raise ValueError(f"ground must be 'none' or 'reflecting', got {ground!r}")
     v = _vertices_60e1() if isinstance(rail, str) and _is_60e1_name(rail) \
-        else outline_vertices_m(rail)
+        else _outline_vertices(rail)
     ref = _vertices_60e1()
     if v.shape == ref.shape and np.allclose(v, ref, rtol=0.0, atol=1e-6):
         c = load_cache()
@@ -383,6 +379,28 @@ def _is_60e1_name(rail: str) -> bool:
     from railbeam.geometry.rails import canonical_rail_name
 
     return bool(canonical_rail_name(rail) == "60E1")
+
+
+def _outline_vertices(rail: Any) -> np.ndarray:
+    """:func:`outline_vertices_m` of ``rail``, kept per process for a hashable outline object.
+
+    A section's outline (a frozen :class:`~railbeam.RailProfile`) is re-discretised once, not at
+    every call (the chain's ``predict`` asks for both directions of every response); arrays
+    and other unhashable outlines are converted every time.
+    """
+    if isinstance(rail, np.ndarray):
+        return outline_vertices_m(rail)
+    try:
+        return _outline_vertices_cached(rail)
+    except TypeError:  # unhashable
+        return outline_vertices_m(rail)
+
+
+@lru_cache(maxsize=32)
+def _outline_vertices_cached(rail: Any) -> np.ndarray:
+    v = np.array(outline_vertices_m(rail), dtype=float)  # a copy: the outline's own stays writable
+    v.setflags(write=False)
+    return v
 
 
 @lru_cache(maxsize=1)
@@ -414,3 +432,7 @@ def circle_check_max_rel(radius_m: float = 0.1, n_ka: int = 14) -> float:
     exact = cylinder_efficiency(ka)
     return float(max(np.abs(r.sigma_vertical / exact - 1).max(),
                      np.abs(r.sigma_lateral / exact - 1).max()))
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -19,6 +19,7 @@ from railbeam.noise.rail_radiation import (
     load_cache,
     outline_vertices_m,
     rail_mesh,
+    rail_power_per_m_at,
     rail_radiated_power_per_m,
     rail_radiation,
     rail_radiation_efficiency,
@@ -332,3 +333,22 @@ def test_circle_check_for_reproduce() -> None:
     from railbeam.noise.rail_radiation import circle_check_max_rel
 
     assert 0.0 < circle_check_max_rel() < 0.01
+
+
+def test_outline_vertices_kept_per_outline_unchanged() -> None:
+    """``rail_power_per_m_at`` keeps a profile's vertices per process: the result is the one
+    of the vertices given directly (1e-12), the profile's own array stays writable, and another
+    profile (54E1) is not given the first one's vertices."""
+    from railbeam.geometry.rails import rail_profile
+
+    f = np.array([400.0, 1600.0])
+    p60, p54 = rail_profile("60E1"), rail_profile("54E1")
+    direct = rail_power_per_m_at(f, "vertical", "reflecting", outline_vertices_m(p60))
+    for _ in range(2):
+        np.testing.assert_allclose(rail_power_per_m_at(f, "vertical", "reflecting", p60), direct,
+                                   rtol=1e-12)
+    assert np.asarray(p60.vertices_m).flags.writeable
+    other = rail_power_per_m_at(f[:1], "vertical", "reflecting", p54)
+    np.testing.assert_allclose(other, rail_power_per_m_at(f[:1], "vertical", "reflecting",
+                                                          outline_vertices_m(p54)), rtol=1e-12)
+    assert abs(other[0] / direct[0] - 1) > 1e-3
