@@ -1,16 +1,19 @@
-"""The cached BEM radiation of the FE wheel: efficiencies, patterns, and the power they give.
+"""The FE wheel's BEM radiation caches and their use in the chain (no solver here).
 
-The caches ``data/wheel_fe_920_radiation.csv`` and ``data/wheel_fe_920_directivity.csv`` are
-written by :mod:`railbeam.noise.wheel_radiation_bem` (which solves them: see its docstring for
-the normalisation, eq. RB1); this module reads and applies them, with no dependence on the FE
-model, so that :class:`railbeam.noise.wheel_fe_modes.FEWheel` radiates by them.
+The efficiencies (eq. RB1) and the families' directivities of
+:mod:`railbeam.noise.wheel_radiation_bem` (which solves them and writes
+``data/wheel_fe_920_radiation.csv`` and ``data/wheel_fe_920_directivity.csv``;
+``python -m railbeam.noise.wheel_radiation_bem`` regenerates both) are read here and put into
+eq. (R1) of :mod:`railbeam.noise.wheel_radiation`: :func:`wheel_sound_power_bem` (the FE wheel's
+default radiation, :meth:`railbeam.noise.wheel_fe_modes.FEWheel.radiated_power`),
+:func:`matched_efficiency` for another wheel, :func:`wheel_directivity_table` for the pass-by.
+This module imports neither the FE wheel nor the solver, so that the FE wheel can radiate by it.
 """
 
 from __future__ import annotations
 
 import csv
 from dataclasses import dataclass
-from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +23,7 @@ from railbeam.noise.wheel_modes import WheelModes
 from railbeam.noise.wheel_radiation import WheelPower, WheelRadiator, wheel_sound_power
 
 __all__ = ["DIRECTIVITY_FILE", "RADIATION_FILE", "RIGID_KEYS", "WheelBEMRadiation",
-           "cached_efficiency", "load_directivity", "load_radiation", "matched_efficiency",
+           "bem_efficiency", "load_directivity", "load_radiation", "matched_efficiency",
            "rigid_efficiencies", "wheel_directivity_table", "wheel_sound_power_bem"]
 
 RADIATION_FILE = "wheel_fe_920_radiation.csv"
@@ -60,18 +63,8 @@ def _data_path(name: str) -> Path:
 
 
 def load_radiation(path: str | Path | None = None) -> WheelBEMRadiation:
-    """Read ``data/wheel_fe_920_radiation.csv`` (efficiencies only; the default read once)."""
-    if path is None:
-        return _default_radiation()
-    return _read_radiation(Path(path))
-
-
-@lru_cache(maxsize=1)
-def _default_radiation() -> WheelBEMRadiation:
-    return _read_radiation(_data_path(RADIATION_FILE))
-
-
-def _read_radiation(p: Path) -> WheelBEMRadiation:
+    """Read ``data/wheel_fe_920_radiation.csv`` (efficiencies only)."""
+    p = Path(path) if path is not None else _data_path(RADIATION_FILE)
     rows = list(csv.DictReader(ln for ln in p.read_text(encoding="utf-8").splitlines()
                                if not ln.startswith("#")))
     f = np.unique([float(r["frequency_hz"]) for r in rows])
@@ -169,17 +162,31 @@ def _loglog(f_new: np.ndarray, f: np.ndarray, y: np.ndarray) -> np.ndarray:
     return out
 
 
-def cached_efficiency(freq_hz: np.ndarray, modes: WheelModes,
-                      radiation: WheelBEMRadiation | None = None) -> np.ndarray:
-    """The cached BEM sigma (nf, n_modes) of ``modes``, which must be the cache's own.
+def bem_efficiency(freq_hz: np.ndarray, modes: WheelModes | None = None,
+                   radiation: WheelBEMRadiation | None = None) -> np.ndarray:
+    """The BEM sigma (nf, n_modes) for ``wheel_sound_power(..., efficiency=)`` (log-f interpolated).
+
+    Args:
+        freq_hz: frequencies [Hz], 1-D, > 0.
+        modes: the wheel's modes; they must be the cached ones (same n, family and frequency,
+            in order). Default: the cache's own modes, those of
+            ``FEWheel().wheel_modes()`` (a test of :mod:`railbeam.noise.wheel_radiation_bem`
+            keeps them equal).
+        radiation: the efficiencies (default :func:`load_radiation`).
 
     Raises:
-        ValueError: if ``modes`` are not the modes of ``radiation`` (n, family, frequency).
+        ValueError: if ``modes`` are not the modes of ``radiation``.
+
+    Example:
+        >>> bem_efficiency(np.array([500.0, 1000.0])).shape  # the cached 920 mm wheel's modes
+        (2, 39)
     """
     f = np.asarray(freq_hz, dtype=float)
     if f.ndim != 1 or np.any(~np.isfinite(f)) or np.any(f <= 0):
         raise ValueError("freq_hz must be a 1-D array of finite frequencies > 0")
     rad = load_radiation() if radiation is None else radiation
+    if modes is None:
+        return _loglog(f, rad.freq_hz, rad.sigma)
     wm = modes
     if (wm.size != rad.n.size or np.any(np.asarray(wm.n) != rad.n)
             or tuple(wm.family) != rad.family
@@ -203,7 +210,7 @@ def wheel_sound_power_bem(modes: WheelModes, freq_hz: np.ndarray, force_on_wheel
     """Eq. (R1) with the BEM efficiencies for the modes and the rigid-body motions.
 
     Args:
-        modes: the wheel's modes (those of the cache, see :func:`cached_efficiency`).
+        modes: the wheel's modes (those of the cache, see :func:`bem_efficiency`).
         freq_hz: frequencies [Hz], 1-D, > 0.
         force_on_wheel: (radial, axial) rms force on the wheel [N], (nf, 2).
         radiator: the areas of eq. (R1) (default :class:`WheelRadiator`).
@@ -222,7 +229,7 @@ def matched_efficiency(freq_hz: np.ndarray, modes: WheelModes,
                        radiation: WheelBEMRadiation | None = None) -> np.ndarray:
     """The BEM sigma for ``modes``: the cache's own, or, for another wheel, its nearest mode's.
 
-    The cached modes' efficiencies exactly (:func:`cached_efficiency`) when ``modes`` are the
+    The cached modes' efficiencies exactly (:func:`bem_efficiency`) when ``modes`` are the
     cache's. For another wheel (another web, another damping: e.g. chapter 13's explorer) each
     mode takes sigma(f) of the cached mode of the same order n and family nearest in frequency
     (an APPROXIMATION: a mode's efficiency is set mostly by its order, family and frequency), and
@@ -239,7 +246,7 @@ def matched_efficiency(freq_hz: np.ndarray, modes: WheelModes,
     f = np.asarray(freq_hz, dtype=float)
     r = load_radiation() if radiation is None else radiation
     try:
-        return cached_efficiency(f, modes, r)
+        return bem_efficiency(f, modes, r)
     except ValueError:
         pass
     cached = _loglog(f, r.freq_hz, r.sigma)
@@ -253,5 +260,3 @@ def matched_efficiency(freq_hz: np.ndarray, modes: WheelModes,
             continue
         out[:, m] = cached[:, same[np.argmin(np.abs(np.log(r.mode_freq_hz[same] / fm)))]]
     return out
-
-

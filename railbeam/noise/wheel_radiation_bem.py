@@ -32,7 +32,9 @@ the surface power, which equals the far-field integral). The rigid-body motions 
 rows (``RIGID_KEYS``).
 
 ``python -m railbeam.noise.wheel_radiation_bem`` regenerates ``data/wheel_fe_920_radiation.csv``
-and ``data/wheel_fe_920_directivity.csv`` (a test recomputes a subset of both).
+and ``data/wheel_fe_920_directivity.csv`` (a test recomputes a subset of both); they are read and
+used (eq. R1 with the BEM efficiencies) by :mod:`railbeam.noise.wheel_bem_cache`, whose names
+this module re-exports.
 """
 
 from __future__ import annotations
@@ -54,7 +56,7 @@ from railbeam.noise.wheel_bem_cache import (
     RIGID_KEYS,
     WheelBEMRadiation,
     _data_path,
-    cached_efficiency,
+    bem_efficiency,
     load_directivity,
     load_radiation,
     matched_efficiency,
@@ -67,12 +69,12 @@ from railbeam.noise.wheel_fe_modes import FEWheel
 from railbeam.noise.wheel_modes import WheelModes
 from railbeam.noise.wheel_radiation import WheelRadiator
 
+#: the cache's reading and use live in :mod:`railbeam.noise.wheel_bem_cache` (re-exported here)
 __all__ = ["DIRECTIVITY_FILE", "RADIATION_FILE", "RIGID_KEYS", "BEMWheelModes",
            "WheelBEMRadiation", "bem_efficiency", "bem_wheel_modes", "boundary_polygon",
-           "cached_efficiency", "default_freq_grid_hz", "default_theta_rad",
-           "family_directivity", "load_directivity", "load_radiation", "matched_efficiency",
-           "rigid_efficiencies", "solve_radiation", "wheel_directivity_table",
-           "wheel_sound_power_bem"]
+           "default_freq_grid_hz", "default_theta_rad", "family_directivity", "load_directivity",
+           "load_radiation", "matched_efficiency", "rigid_efficiencies", "solve_radiation",
+           "wheel_directivity_table", "wheel_sound_power_bem", "write_caches"]
 
 #: an efficiency is resolved when Re int p v* dS exceeds this fraction of its modulus (below it,
 #: round-off: modes of high n far below coincidence, sigma < ~1e-10, stored as NaN)
@@ -292,27 +294,6 @@ def write_caches(rad: WheelBEMRadiation, directivity: dict[str, np.ndarray], ban
             for b, row in zip(band_hz, d, strict=True):
                 w.writerow((fam, f"{b:g}", *(f"{v:.5g}" for v in row)))
     return p1, p2
-
-
-def bem_efficiency(freq_hz: np.ndarray, modes: WheelModes | None = None,
-                   radiation: WheelBEMRadiation | None = None) -> np.ndarray:
-    """The BEM sigma (nf, n_modes) for ``wheel_sound_power(..., efficiency=)`` (log-f interpolated).
-
-    Args:
-        freq_hz: frequencies [Hz], 1-D, > 0.
-        modes: the wheel's modes (default ``FEWheel().wheel_modes()``); they must be the cached
-            ones (same n, family and frequency, in order).
-        radiation: the efficiencies (default :func:`load_radiation`).
-
-    Raises:
-        ValueError: if ``modes`` are not the modes of ``radiation``.
-
-    Example:
-        >>> bem_efficiency(np.array([500.0, 1000.0])).shape  # the cached 920 mm wheel's modes
-        (2, 39)
-    """
-    wm = FEWheel().wheel_modes() if modes is None else modes
-    return cached_efficiency(freq_hz, wm, radiation)
 
 
 def main(argv: list[str] | None = None) -> int:
