@@ -64,7 +64,8 @@ LEVEL = "sound_power_dba_re_1pw"
 #: How the header names each wheel of :class:`railbeam.noise.Contact` (``wheel=``).
 _WHEEL_TEXT = {"fe": "FE wheel: unsprung mass and the axisymmetric finite-element 920 mm wheel's "
                      "modes, every family, railbeam.noise.wheel_fe_modes",
-               "modal": "modal ring wheel: unsprung mass and radial ring modes, railbeam.noise.wheel",
+               "modal": "modal ring wheel: unsprung mass and radial ring modes, "
+                        "railbeam.noise.wheel",
                "mass": "mass-only wheel",
                "cnossos": "mass-only interaction, radiation from CNOSSOS-EU L_H,VEH"}
 

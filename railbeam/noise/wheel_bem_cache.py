@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -63,8 +64,16 @@ def _data_path(name: str) -> Path:
 
 
 def load_radiation(path: str | Path | None = None) -> WheelBEMRadiation:
-    """Read ``data/wheel_fe_920_radiation.csv`` (efficiencies only)."""
-    p = Path(path) if path is not None else _data_path(RADIATION_FILE)
+    """Read ``data/wheel_fe_920_radiation.csv`` (efficiencies only; the default read once)."""
+    return _default_radiation() if path is None else _read_radiation(Path(path))
+
+
+@lru_cache(maxsize=1)
+def _default_radiation() -> WheelBEMRadiation:
+    return _read_radiation(_data_path(RADIATION_FILE))
+
+
+def _read_radiation(p: Path) -> WheelBEMRadiation:
     rows = list(csv.DictReader(ln for ln in p.read_text(encoding="utf-8").splitlines()
                                if not ln.startswith("#")))
     f = np.unique([float(r["frequency_hz"]) for r in rows])

@@ -26,11 +26,10 @@ def cnossos_comparison(lo_hz: float = 500.0, hi_hz: float = 5000.0,
                        track: TrackModel | None = None) -> dict[str, np.ndarray | float]:
     """Per band: the FE wheel per axle and CNOSSOS-EU L_H,VEH 920 mm.
 
-    "multipole_db" is the FE wheel of the chain's :func:`coupled_track_response` (its own
-    radiation at the chain's interaction frequencies: since ``FEWheel.radiation="bem"`` is the
-    default, the BEM efficiencies, no longer the multipole model its name says; chapter 13's
-    ``noise_links.wheel_cnossos_table`` "FE wheel" is the same), "bem_db" the BEM wheel at 400
-    interaction frequencies per band.
+    Both by the chain's :func:`coupled_track_response` on ``track`` (default B5's fit):
+    "multipole_db" with ``FEWheel(radiation="multipole")`` (the multipole efficiencies of
+    :mod:`railbeam.noise.wheel_radiation`), "bem_db" with the default ``FEWheel()`` (the
+    axisymmetric-BEM efficiencies; chapter 13's ``noise_links.wheel_cnossos_table`` "FE wheel").
 
     Returns:
         {"band_hz", "multipole_db", "bem_db", "cnossos_db", "multipole_minus_cnossos_db",
@@ -41,8 +40,8 @@ def cnossos_comparison(lo_hz: float = 500.0, hi_hz: float = 5000.0,
     from railbeam.noise.effects import load_section_tracks
 
     tr = TrackModel(load_section_tracks()["B5"]) if track is None else track
-    multi = coupled_track_response(tr, Contact(modal_wheel=FEWheel()))
-    bem = coupled_track_response(tr, Contact(modal_wheel=FEWheel()), wheel_points_per_band=400)
+    multi = coupled_track_response(tr, Contact(modal_wheel=FEWheel(radiation="multipole")))
+    bem = coupled_track_response(tr, Contact(modal_wheel=FEWheel()))
     band = bem.bands.nominal_hz
     keep = (band >= lo_hz * (1 - 1e-9)) & (band <= hi_hz * (1 + 1e-9))
     cn = wheel_transfer_db(band, 920)[keep]

@@ -18,17 +18,32 @@ def test_comparison_table_sets_ours_beside_the_published_tables() -> None:
     np.testing.assert_allclose(t["wheel diff"], (t["modal wheel"] - t["L_H,VEH 920"]), atol=0.11)
 
 
-def test_the_cnossos_variant_in_the_chapter_is_the_one_reproduce_reports() -> None:
-    from railbeam.reproduce import rolling_noise_summary
+def test_the_cnossos_variant_in_the_chapter_is_the_librarys_with_the_first_links() -> None:
+    """The section's model and CNOSSOS-wheel variants are railbeam.noise's predicted effects with
+    the chain's first links spelled out here (the ring or the CNOSSOS wheel, the cylinder rail,
+    the vertical contact, 400 points per band); reproduce reports the default links instead."""
+    from railbeam.noise import Contact, Radiators, track_response
+    from railbeam.noise.effects import per_band_rms_db, predicted_effects
+    from railbeam.noise.excitation import load_rail_roughness
 
-    s = rolling_noise_summary()
+    tracks = ncc.section_tracks()
+    rough = {s: load_rail_roughness(s) for s in tracks}
+
+    def effects(wheel: str) -> dict:
+        resp = {s: track_response(t, Contact(wheel=wheel), Radiators(rail_model="cylinder"),
+                                  interaction_model="vertical", wheel_points_per_band=400)
+                for s, t in tracks.items()}
+        return {(p.section, p.train_type, p.variant): p
+                for p in predicted_effects(resp, rough)}
+
+    ring, cn = effects("modal"), effects("cnossos")
     for _, row in ncc.effect_table().iterrows():
-        rep = s[f"{row.section} {row['product']}"][row.train]["predicted_effect_dba"]
-        assert row[f"{ncc.CNOSSOS_VARIANT}_dBA"] == pytest.approx(rep[ncc.CNOSSOS_VARIANT],
-                                                                 abs=0.02)
-        assert row["model_dBA"] == pytest.approx(rep["model"], abs=0.02)
+        k = (row.section, row.train)
+        assert row[f"{ncc.CNOSSOS_VARIANT}_dBA"] == pytest.approx(
+            cn[(*k, "model")].effect_dba, abs=0.006)
+        assert row["model_dBA"] == pytest.approx(ring[(*k, "model")].effect_dba, abs=0.006)
     assert ncc.band_rms()[ncc.CNOSSOS_VARIANT] == pytest.approx(
-        s["per_band_rms_db"][ncc.CNOSSOS_VARIANT], abs=0.02)
+        per_band_rms_db([p for p in cn.values() if p.variant == "model"])["model"], abs=0.006)
 
 
 def test_the_cnossos_figure_has_three_labelled_panels() -> None:

@@ -33,6 +33,7 @@ def test_cnossos_table_columns() -> None:
     np.testing.assert_allclose(t["BEM - CNOSSOS"].to_numpy(float),
                                t["BEM"].to_numpy(float) - t["CNOSSOS-EU"].to_numpy(float),
                                atol=0.11)
+    # the BEM column is the chain's default FE wheel (chapter 13's other table)
     ref = nl.wheel_cnossos_table()
-    np.testing.assert_allclose(t["multipole"].to_numpy(float), ref["FE wheel"].to_numpy(float),
+    np.testing.assert_allclose(t["BEM"].to_numpy(float), ref["FE wheel"].to_numpy(float),
                                atol=0.051)

@@ -28,7 +28,7 @@ from matplotlib.figure import Figure
 
 from railbeam.core.damper import DamperTuning, RailDamper
 from railbeam.core.decay import bands_from_nominal
-from railbeam.noise.chain import COMPONENTS, TrackNoiseResponse, predict, track_response
+from railbeam.noise.chain import COMPONENTS, TrackNoiseResponse, predict
 from railbeam.noise.excitation import DEFAULT_WHEEL_ROUGHNESS_DB, energy_sum_db
 from railbeam.track.model import TrackModel, TrackParameters
 from railbeam_book.damper_campaigns import SECTION_DAMPER
@@ -45,6 +45,7 @@ from railbeam_book.noise_chapter import (
     b5_fit,
     b5_response,
     b5_roughness,
+    chain_response,
 )
 from railbeam_book.widgets import _dropdown, _Explorer, _slider
 
@@ -133,11 +134,15 @@ def _undamped_decay(section: str) -> dict[str, np.ndarray]:
 
 @lru_cache(maxsize=4)
 def _b5_response_with(damper_section: str) -> TrackNoiseResponse:
-    """The chain's track part for B5's own track with a section's fitted damper on it."""
+    """The chain's track part for B5's own track with a section's fitted damper on it.
+
+    With the chapter's first links (:data:`railbeam_book.noise_chapter.FIRST_LINKS`), as the
+    static explorer beside it and ``b5_response``.
+    """
     if damper_section == "none":
         return b5_response()
     damper = fitted_models()[damper_section][1]
-    return track_response(TrackModel(b5_fit().params.replace(damper=damper)))
+    return chain_response(TrackModel(b5_fit().params.replace(damper=damper)))
 
 
 class NoiseExplorer(_Explorer):
