@@ -225,6 +225,13 @@ def _noise(args: argparse.Namespace) -> int:
     lam = v / fc
     wheel_db = wheel_at(lam)
     contact, radiators = Contact(), Radiators()
+    from railbeam.core.points import section_outline
+
+    if section_outline(spec.section) is None:  # a section from numbers alone: no outline
+        radiators = Radiators(rail_model="cylinder")
+        print(f"railbeam noise: the rail section of {spec.rail!r} has no outline for the "
+              "rail's boundary elements: the rail radiates as equivalent cylinders "
+              "(Radiators(rail_model='cylinder'))", file=sys.stderr)
     mic_distance_m, mic_height_m = _numbers(args.microphone, "--microphone", 2)
     from railbeam.noise.passby import Microphone
 
@@ -304,9 +311,9 @@ def _noise(args: argparse.Namespace) -> int:
         f"per wheel, contact offset {contact.contact_offset_m:g} m, Hertzian "
         f"patch radius {contact.patch_radius_m:.4g} m, stiffness "
         f"{contact.stiffness_n_per_m:.4g} N/m",
-        f"radiators (assumptions, railbeam.noise.Radiators): rail cylinder radii "
-        f"{radiators.rail_radius_vertical_m:g} m vertical, {radiators.rail_radius_lateral_m:g} m "
-        f"lateral; sleeper area {radiators.sleeper_area_m2:g} m^2 per rail seat",
+        "interaction: the coupled vertical-lateral contact (railbeam.noise.interaction2, "
+        "Mindlin tangential spring; track_response interaction_model='coupled')",
+        _radiators_text(radiators),
         "levels: sound power per wheel-rail contact (one wheel on one rail), A-weighted "
         "(IEC 61672-1, column a_weighting_db), dB re 1 pW; total = energy sum of the components"
         + ("; damper_reduction_db (and <component>_damper_reduction_db) = level without the "
@@ -438,6 +445,19 @@ def support_text(spec: Any) -> str:
         text += ("; damper lumped, one element per bay " + _where(spec.damper_position)
                  if spec.damper_form == "lumped" else "; damper smeared on the free rail")
     return text
+
+
+def _radiators_text(radiators: Any) -> str:
+    """The header's line on the radiators (the rail's model, the sleeper's area)."""
+    if radiators.rail_model == "bem":
+        rail = ("rail: 2D boundary elements of the track's own outline, "
+                + ("above a rigid plane at its foot" if radiators.rail_ground == "reflecting"
+                   else "in free field") + " (railbeam.noise.rail_radiation)")
+    else:
+        rail = (f"rail: equivalent cylinders of radii {radiators.rail_radius_vertical_m:g} m "
+                f"vertical, {radiators.rail_radius_lateral_m:g} m lateral (assumptions)")
+    return (f"radiators (railbeam.noise.Radiators): {rail}; sleeper: baffled piston of area "
+            f"{radiators.sleeper_area_m2:g} m^2 per rail seat (an assumption)")
 
 
 def _summary(speed_kmh: float, fc: np.ndarray, spec: Any, wheel_text: str, wheel_desc: str,

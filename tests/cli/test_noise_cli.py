@@ -367,3 +367,22 @@ def test_rail_roughness_iso3095_is_the_published_limit_spectrum(tmp_path, capsys
                  "--rail-section", "B3"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "not to --rail-roughness iso3095" in err
+
+
+def test_a_section_without_an_outline_radiates_as_cylinders_and_says_so(tmp_path, capsys):
+    """The default rail radiates by the BEM of the track's own outline; a section given by its
+    numbers alone (a section data file) has none: the CLI falls back to the equivalent
+    cylinders, says so on stderr and in the header, and does not fail. A library rail with an
+    outline keeps the BEM."""
+    for rail, bem in ((str(data_file("rail_54e1.toml")), False), ("54E1", True)):
+        text = Path(TRACK).read_text().replace('rail = "60E1"', f'rail = "{rail}"')
+        p = tmp_path / "t.toml"
+        p.write_text(text)
+        comments, _ = run(tmp_path, str(p), "--speed", "100", name=f"{bem}.csv")
+        err = capsys.readouterr().err
+        line = next(c for c in comments if c.lstrip("# ").startswith("radiators"))
+        if bem:
+            assert "boundary elements of the track's own outline" in line
+            assert "no outline" not in err
+        else:
+            assert "equivalent cylinders" in line and "no outline" in err
