@@ -309,14 +309,25 @@ def test_chapter_runs_live_and_its_explorer_redraws_when_a_slider_moves(lab, lab
 
 
 def _check_static_explorer_steps_aside(page, chapter: str, when: str) -> None:
-    """The static (Plotly) explorer shows its one line in Lab: no blank space below it."""
+    """The static (Plotly) explorers show their one line in Lab: no blank space below them.
+
+    The one beside the chapter's live explorer points to it; another (chapter 13's wheel
+    explorer, which has no live twin) names the function to call instead."""
     static = page.locator(".jp-Notebook .railbeam-explorer")
-    assert static.count() == 1, f"{chapter} ({when}): expected one static explorer output"
-    static.scroll_into_view_if_needed()
-    box = static.bounding_box()
-    assert box is not None and box["height"] < 80, \
-        f"{chapter} ({when}): the static explorer takes {box} in Lab (blank space)"
-    assert "live explorer below" in static.inner_text(), f"{chapter} ({when})"
+    n = static.count()
+    assert n >= 1, f"{chapter} ({when}): expected a static explorer output"
+    live = 0
+    for i in range(n):
+        el = static.nth(i)
+        el.scroll_into_view_if_needed()
+        box = el.bounding_box()
+        assert box is not None and box["height"] < 80, \
+            f"{chapter} ({when}): static explorer {i} takes {box} in Lab (blank space)"
+        text = el.inner_text()
+        live += "live explorer below" in text
+        assert "live explorer below" in text or "call the cell's function" in text, \
+            f"{chapter} ({when}): {text!r}"
+    assert live == 1, f"{chapter} ({when}): {live} static explorers point to a live one"
 
 
 def _stop_kernels(base: str, token: str, path: str) -> None:

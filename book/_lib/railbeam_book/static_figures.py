@@ -174,6 +174,8 @@ class StaticExplorer:
         traces, panels: what is drawn where.
         values: ``(len(p0.values), len(p1.values), ..., n_traces, n_x)`` (NaN: not drawn).
         height_px: figure height in CSS pixels.
+        live_fallback: the running-notebook text points to a live explorer below (chapters
+            4-6, 11-13); False: it names the function call whose arguments change the grid.
     """
 
     key: str
@@ -185,6 +187,7 @@ class StaticExplorer:
     values: np.ndarray
     height_px: int = 640
     meta: dict[str, Any] = field(default_factory=dict)
+    live_fallback: bool = True
 
     def __post_init__(self) -> None:
         """Check that values has the shape (parameters..., traces, x)."""
@@ -314,7 +317,11 @@ class StaticExplorer:
                   for p in self.parameters]
         div_id = f"railbeam-explorer-{self.key}"
         fallback = (f"{html.escape(self.title)}: the interactive figure of the HTML book. In a "
-                    "running notebook the live explorer below does the same, for any value.")
+                    "running notebook the live explorer below does the same, for any value."
+                    if self.live_fallback else
+                    f"{html.escape(self.title)}: the interactive figure of the HTML book, "
+                    "precomputed. In a running notebook, call the cell's function with other "
+                    "values of its parameters.")
         return (
             f'<div class="railbeam-explorer" id="{div_id}" data-explorer="{self.key}" '
             f"data-parameters='{html.escape(json.dumps(params), quote=True)}' "

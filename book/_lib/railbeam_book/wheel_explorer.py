@@ -191,7 +191,7 @@ def wheel_explorer(thicknesses_mm: Sequence[float] = WEB_THICKNESSES_MM,
     panels = (Panel("FE wheel on B5, 135 km/h: sound power per contact",
                     "Band centre frequency [Hz]", "L_W,A [dB(A) re 1 pW]"),)
     return StaticExplorer("wheel", "Wheel web and damping explorer", params, fc, traces, panels,
-                          values, height_px=620,
+                          values, height_px=620, live_fallback=False,
                           meta={"overall_dba": overall, "first_axial_n2_hz": np.array(first_n2),
                                 "speed_kmh": float(speed_kmh),
                                 "build_s": time.perf_counter() - t0})
