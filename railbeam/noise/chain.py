@@ -28,7 +28,12 @@ from railbeam.noise.excitation import (
     energy_sum_db,
     wavelength_coverage,
 )
-from railbeam.noise.interaction import Contact, interaction, rail_receptances
+from railbeam.noise.interaction import (
+    Contact,
+    interaction,
+    interpolate_complex_log_f,
+    rail_receptances,
+)
 from railbeam.noise.radiation import (
     a_weighting_db,
     integrated_square_decay,
@@ -113,12 +118,6 @@ class TrackNoiseResponse:
 
 def _band_mean(x: np.ndarray, per_band: int) -> np.ndarray:
     return np.asarray(x.reshape(-1, per_band).mean(axis=1))
-
-
-def _interp_complex(f_new: np.ndarray, f: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Linear interpolation of real and imaginary parts in log f (ends held)."""
-    lf, ln = np.log(f), np.log(f_new)
-    return np.asarray(np.interp(ln, lf, y.real) + 1j * np.interp(ln, lf, y.imag))
 
 
 def _interp_log(f_new: np.ndarray, f: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -224,16 +223,20 @@ def track_response(track: TrackModel, contact: Contact | None = None,
         jv = integrated_square_numerical(rr.vertical, rr.vertical_x, x)
         jl = integrated_square_numerical(rr.lateral, rr.lateral_x, x)
     ff = b.sample(wheel_points_per_band).ravel()
-    alpha_r = _interp_complex(ff, f, rr.vertical)
-    act = interaction(alpha_r, c.wheel_receptance(ff), c.contact_receptance(ff), ff)
     n = wheel_points_per_band
     if interaction_model == "coupled" and c.wheel in ("fe", "modal"):
-        from railbeam.noise.coupled_chain import default_wheel_modes, fine_interaction
+        from railbeam.noise.coupled_chain import default_wheel_modes, rail_side
+        from railbeam.noise.interaction2 import coupled_interaction
         from railbeam.noise.wheel_fe_modes import FEWheel
         from railbeam.noise.wheel_radiation import wheel_sound_power
 
         wm = default_wheel_modes(c)
-        cpl = fine_interaction(track, c, wm, f, ff, lateral)
+        rail = rail_side(track, c, f, ff, lateral)
+        alpha_w = wm.receptance_matrix(ff)  # once: the coupled contact and the shares
+        cpl = coupled_interaction(rail.alpha_rail, alpha_w, rail.contact_stiffness, ff,
+                                  rail.alpha_head)
+        act = interaction(rail.alpha_rail[:, 0, 0], alpha_w[:, 0, 0],
+                          c.contact_receptance(ff), ff)  # the vertical shares
         assert cpl.rail_lateral_head is not None
         length_v = _interp_log(ff, f, _effective_length(jv, rr.vertical, decay["vertical"],
                                                          points_per_band))
@@ -241,7 +244,7 @@ def track_response(track: TrackModel, contact: Contact | None = None,
                                                          points_per_band))
         iv = np.abs(cpl.rail_velocity[:, 0]) ** 2 * length_v
         il = np.abs(cpl.rail_lateral_head) ** 2 * length_l
-        sleeper = np.abs(_interp_complex(ff, f, rr.sleeper_transfer)) ** 2 * iv
+        sleeper = np.abs(interpolate_complex_log_f(ff, f, rr.sleeper_transfer)) ** 2 * iv
         wheel_v2 = np.abs(cpl.wheel_velocity[:, 0]) ** 2
         wm_data = c.wheel_model
         power = wm_data.radiated_power(ff, -cpl.force) if isinstance(wm_data, FEWheel) \
@@ -250,6 +253,8 @@ def track_response(track: TrackModel, contact: Contact | None = None,
         by_family = {k: _band_mean(v, n) for k, v in (power.by_family | power.rigid_parts
                                                       ).items()}
     else:
+        alpha_r = interpolate_complex_log_f(ff, f, rr.vertical)
+        act = interaction(alpha_r, c.wheel_receptance(ff), c.contact_receptance(ff), ff)
         force2 = np.abs(act.rail_vertical / (1j * 2 * np.pi * ff * alpha_r)) ** 2  # |F / r|^2
         w2f2 = (2 * np.pi * ff) ** 2 * force2
         iv = w2f2 * _interp_log(ff, f, jv)

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from railbeam.core.decay import ThirdOctaveBands, third_octave_bands
-from railbeam.noise.interaction import Contact
+from railbeam.noise.interaction import Contact, interpolate_complex_log_f
 from railbeam.noise.interaction2 import (
     CoupledInteraction,
     contact_stiffness_matrix,
@@ -49,11 +49,6 @@ class CoupledTrackResponse:
     wheel_v2: dict[str, np.ndarray]
     wheel_power_per_r2: np.ndarray
     wheel_power_by_family: dict[str, np.ndarray]
-
-
-def _interp_complex(f_new: np.ndarray, f: np.ndarray, y: np.ndarray) -> np.ndarray:
-    lf, ln = np.log(f), np.log(f_new)
-    return np.asarray(np.interp(ln, lf, y.real) + 1j * np.interp(ln, lf, y.imag))
 
 
 def default_wheel_modes(contact: Contact, radiator: WheelRadiator | None = None) -> WheelModes:
@@ -92,9 +87,10 @@ def rail_side(track: TrackModel, contact: Contact, freq_hz: np.ndarray, fine_hz:
     """
     ar, head = rail_receptance_matrix(track, freq_hz, contact)
     ff = np.asarray(fine_hz, dtype=float)
-    arf = np.stack([np.stack([_interp_complex(ff, freq_hz, ar[:, i, j]) for j in range(2)],
-                             axis=-1) for i in range(2)], axis=1)
-    headf = np.stack([_interp_complex(ff, freq_hz, head[:, j]) for j in range(2)], axis=-1)
+    arf = np.stack([np.stack([interpolate_complex_log_f(ff, freq_hz, ar[:, i, j])
+                              for j in range(2)], axis=-1) for i in range(2)], axis=1)
+    headf = np.stack([interpolate_complex_log_f(ff, freq_hz, head[:, j]) for j in range(2)],
+                     axis=-1)
     kc = contact_stiffness_matrix(contact.ellipse, lateral, ff, speed_m_s).astype(complex)
     kc[..., 0, 0] = contact.stiffness_n_per_m  # eq. N6 (circle) or E5 (ellipse)
     return RailSide(ff, arf, headf, kc)

@@ -187,6 +187,17 @@ class Contact:
         return head_top_point(track.section, self.contact_offset_m, name="contact")
 
 
+def interpolate_complex_log_f(f_new: np.ndarray, f: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Linear interpolation of real and imaginary parts in log f (ends held).
+
+    How the chain carries a receptance solved at a few frequencies per band onto the fine grid
+    of the interaction (:func:`railbeam.noise.chain.track_response`,
+    :func:`railbeam.noise.coupled_chain.rail_side`).
+    """
+    lf, ln = np.log(f), np.log(f_new)
+    return np.asarray(np.interp(ln, lf, y.real) + 1j * np.interp(ln, lf, y.imag))
+
+
 @dataclass(frozen=True)
 class RailReceptances:
     """The rail's receptances at the contact [m/N] at frequencies ``freq_hz`` (n,).

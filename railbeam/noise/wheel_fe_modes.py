@@ -296,7 +296,7 @@ class FEWheel:
     def _modal_terms(self, freq_hz: np.ndarray) -> tuple[WheelModes, np.ndarray]:
         """The wheel's modes as :class:`WheelModes` and their factors (nf, n_modes), eq. (M1)."""
         f = self._frequencies(freq_hz)
-        wm = self.wheel_modes()
+        wm = self._wheel_modes
         return wm, wm.modal_factors(f)
 
     def receptance_matrix(self, freq_hz: np.ndarray) -> np.ndarray:
@@ -306,7 +306,7 @@ class FEWheel:
         :mod:`railbeam.noise.wheel_modes`, hysteretic damping, loss factor eta = 2 zeta) of
         :meth:`wheel_modes`, the rigid-body line included when ``rigid_body``.
         """
-        return self.wheel_modes().receptance_matrix(self._frequencies(freq_hz))
+        return self._wheel_modes.receptance_matrix(self._frequencies(freq_hz))
 
     def receptance(self, freq_hz: np.ndarray) -> np.ndarray:
         """The radial point receptance at the contact [m/N] (the chain's alpha_w), (nf,)."""
